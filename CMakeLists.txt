@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(Penumbra VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Shared edges must evaluate bit-identically from both sides: no contraction into FMAs.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+find_package(PkgConfig REQUIRED)
+# OpenImageIO's CMake config names /usr/include/opencv4 on Debian 12: use pkg-config.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(TBB REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(glm REQUIRED)
+# OpenSubdiv's CMake config names static libraries Debian does not ship.
+find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
+find_path(OSD_INCLUDE_DIR opensubdiv/bfr/surfaceFactory.h REQUIRED)
+
+file(GLOB PENUMBRA_SOURCES CONFIGURE_DEPENDS
+  renderer/util/*.cpp renderer/rib/*.cpp renderer/scene/*.cpp renderer/geometry/*.cpp
+  renderer/dicing/*.cpp renderer/hider/*.cpp renderer/film/*.cpp renderer/render/*.cpp
+  shading/*.cpp)
+add_library(penumbra_core STATIC ${PENUMBRA_SOURCES})
+target_include_directories(penumbra_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${OSD_INCLUDE_DIR})
+target_compile_definitions(penumbra_core PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}"
+  GLM_FORCE_XYZW_ONLY)
+target_link_libraries(penumbra_core PUBLIC PkgConfig::OIIO TBB::tbb ZLIB::ZLIB glm::glm
+  ${OSD_CPU_LIBRARY})
+
+add_executable(penumbra renderer/cli/main.cpp)
+target_link_libraries(penumbra PRIVATE penumbra_core)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(Catch2 REQUIRED)
+  file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
+  add_executable(penumbra_tests tests/main.cpp ${TEST_SOURCES})
+  target_link_libraries(penumbra_tests PRIVATE penumbra_core Catch2::Catch2)
+  target_compile_definitions(penumbra_tests PRIVATE
+    PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    PENUMBRA_BINARY="$<TARGET_FILE:penumbra>")
+  include(Catch)
+  catch_discover_tests(penumbra_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_dependencies(penumbra_tests penumbra)
+endif()

@@ -1,0 +1,136 @@
+// penumbra [options] FILE.rib ... : renders every frame of the RIB input to its Displays.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "renderer/render/renderer.h"
+#include "renderer/scene/ricontext.h"
+
+using namespace penumbra;
+
+namespace {
+
+const char *usage =
+    "usage: penumbra [options] FILE.rib ...   (FILE may be '-' for standard input)\n"
+    "  -o FILE           write the first Display to FILE instead\n"
+    "  --threads N       worker threads (default: all cores)\n"
+    "  --seed N          sample seed (default 0); same seed, same image\n"
+    "  --stats FILE      write per-frame statistics as JSON\n"
+    "  --quiet           no progress, summaries or warnings on stderr\n"
+    "  --help            this text\n"
+    "  --version         the version\n";
+
+bool parseInt(const char *s, long long *out) {
+    char *end = nullptr;
+    long long v = std::strtoll(s, &end, 10);
+    if (!end || *end || end == s) return false;
+    *out = v;
+    return true;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    RenderSettings settings;
+    std::vector<std::string> files;
+    std::string statsFile;
+    bool quiet = false;
+    for (int i = 1; i < argc; ++i) {
+        std::string a = argv[i];
+        auto value = [&](const char *what) -> const char * {
+            if (i + 1 >= argc) {
+                std::fprintf(stderr, "penumbra: %s needs a value\n%s", what, usage);
+                std::exit(2);
+            }
+            return argv[++i];
+        };
+        long long n;
+        if (a == "--help" || a == "-h") {
+            std::fputs(usage, stdout);
+            return 0;
+        } else if (a == "--version") {
+            std::printf("penumbra %s\n", PENUMBRA_VERSION);
+            return 0;
+        } else if (a == "-o") {
+            settings.outputOverride = value("-o");
+        } else if (a == "--threads") {
+            if (!parseInt(value("--threads"), &n) || n < 1 || n > 1024) {
+                std::fprintf(stderr, "penumbra: --threads takes a number from 1 to 1024\n");
+                return 2;
+            }
+            settings.threads = int(n);
+        } else if (a == "--seed") {
+            if (!parseInt(value("--seed"), &n) || n < 0) {
+                std::fprintf(stderr, "penumbra: --seed takes a non-negative number\n");
+                return 2;
+            }
+            settings.seed = uint64_t(n);
+        } else if (a == "--stats") {
+            statsFile = value("--stats");
+        } else if (a == "--quiet" || a == "-q") {
+            quiet = true;
+        } else if (a.size() > 1 && a[0] == '-') {
+            std::fprintf(stderr, "penumbra: unknown option %s\n%s", a.c_str(), usage);
+            return 2;
+        } else {
+            files.push_back(a);
+        }
+    }
+    if (files.empty()) {
+        std::fputs(usage, stderr);
+        return 2;
+    }
+    bool tty = isatty(STDERR_FILENO);
+    settings.progress = !quiet && tty;
+    settings.summary = !quiet && !tty;
+
+    Diagnostics diagnostics(&std::cerr);
+    diagnostics.setQuiet(quiet);
+    std::vector<Job> jobs;
+    try {
+        for (const std::string &file : files) {
+            RiContext ri(diagnostics, [&](Job job) { jobs.push_back(std::move(job)); });
+            if (file == "-") {
+                std::ostringstream text;
+                text << std::cin.rdbuf();
+                ri.parseText(text.str(), "<stdin>");
+                ri.finish({"<stdin>", 0});
+            } else {
+                ri.parseFile(file);
+                ri.finish({file, 0});
+            }
+        }
+    } catch (const RibError &e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+        return 1;
+    }
+
+    std::vector<FrameStats> frames;
+    try {
+        for (Job &job : jobs) {
+            if (job.make) job.make();
+            if (job.scene) frames.push_back(renderFrame(*job.scene, settings, diagnostics));
+        }
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+        return 1;
+    }
+    if (!statsFile.empty()) {
+        std::ofstream out(statsFile);
+        out << statsJson(frames);
+        if (!out) {
+            std::fprintf(stderr, "penumbra: cannot write %s\n", statsFile.c_str());
+            return 1;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,248 @@
+#include "renderer/dicing/dicer.h"
+
+#include <cmath>
+
+namespace penumbra {
+
+namespace {
+
+constexpr int BoundSamples = 8;  // 9x9 points per piece for bounds
+constexpr int EdgeSamples = 8;
+
+// The depth below which projection is not trusted: half the near plane, or a small absolute.
+float eyeEpsilon(const Camera &c) { return std::max(c.nearClip * 0.5f, 1e-7f); }
+
+}  // namespace
+
+bool Dicer::bound(Piece &piece) const {
+    const Primitive &prim = *piece.primitive;
+    Vec2 uv[(BoundSamples + 1) * (BoundSamples + 1)];
+    int n = 0;
+    for (int j = 0; j <= BoundSamples; ++j)
+        for (int i = 0; i <= BoundSamples; ++i)
+            uv[n++] = piece.param(float(i) / BoundSamples, float(j) / BoundSamples);
+    Vec3 P[(BoundSamples + 1) * (BoundSamples + 1)];
+    Bounds3f box;
+    for (size_t key = 0; key < prim.times.size(); ++key) {
+        prim.positions(int(key), n, uv, P);
+        for (int i = 0; i < n; ++i) box.extend(P[i]);
+    }
+    if (!isFinite(box.lo) || !isFinite(box.hi)) return false;
+    // Curved surfaces bulge between samples; flat ones do not.
+    if (!prim.shapes[0]->isPlanar()) {
+        Vec3 pad(0.05f * glm::length(box.diagonal()));
+        box.lo -= pad;
+        box.hi += pad;
+    }
+    piece.minZ = box.lo.z;
+    piece.maxZ = box.hi.z;
+    if (box.hi.z < camera_.nearClip || box.lo.z > camera_.farClip) return false;
+
+    // Frustum test in camera space, widened by the filter margin and the lens.
+    float mx = settings_.marginX / camera_.rasterPerScreenX() / camera_.screenScale;
+    float my = settings_.marginY / camera_.rasterPerScreenY() / camera_.screenScale;
+    float L = camera_.screenWindow[0] / camera_.screenScale - mx;
+    float R = camera_.screenWindow[1] / camera_.screenScale + mx;
+    float B = camera_.screenWindow[2] / camera_.screenScale - my;
+    float T = camera_.screenWindow[3] / camera_.screenScale + my;
+    if (camera_.projection == ProjectionKind::Orthographic) {
+        if (box.hi.x < L || box.lo.x > R || box.hi.y < B || box.lo.y > T) return false;
+    } else {
+        float lens = camera_.lensRadius, slope = lens / camera_.focalDistance;
+        auto outside = [&](auto side) {
+            for (int c = 0; c < 8; ++c) {
+                Vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+                       (c & 4) ? box.hi.z : box.lo.z);
+                if (!side(p)) return false;
+            }
+            return true;
+        };
+        if (outside([&](const Vec3 &p) { return p.x < p.z * (L - slope) - lens; }) ||
+            outside([&](const Vec3 &p) { return p.x > p.z * (R + slope) + lens; }) ||
+            outside([&](const Vec3 &p) { return p.y < p.z * (B - slope) - lens; }) ||
+            outside([&](const Vec3 &p) { return p.y > p.z * (T + slope) + lens; }))
+            return false;
+    }
+    if (box.lo.z < eyeEpsilon(camera_) && camera_.projection == ProjectionKind::Perspective)
+        return true;  // straddles the eye plane: no raster bound yet
+
+    Bounds2f r;
+    for (int c = 0; c < 8; ++c) {
+        Vec3 p((c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y,
+               (c & 4) ? box.hi.z : box.lo.z);
+        Vec3 q = camera_.rasterFromCamera(p);
+        r.extend(Vec2(q.x, q.y));
+    }
+    if (camera_.depthOfField) {
+        float cx = std::max(std::abs(camera_.cocRadiusX(box.lo.z)),
+                            std::abs(camera_.cocRadiusX(box.hi.z)));
+        float cy = std::max(std::abs(camera_.cocRadiusY(box.lo.z)),
+                            std::abs(camera_.cocRadiusY(box.hi.z)));
+        r.lo -= Vec2(cx, cy);
+        r.hi += Vec2(cx, cy);
+    }
+    piece.rasterBound = r;
+    Bounds2f screen{Vec2(camera_.crop.x0 - settings_.marginX, camera_.crop.y0 - settings_.marginY),
+                    Vec2(camera_.crop.x1 + settings_.marginX, camera_.crop.y1 + settings_.marginY)};
+    return r.overlaps(screen);
+}
+
+// Raster length of the straight parameter line a-b at key 0, in shading-rate units; -1 when any
+// point lies behind the eye epsilon (no rate can be trusted there).
+int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
+    Vec2 uv[EdgeSamples + 1];
+    for (int i = 0; i <= EdgeSamples; ++i) uv[i] = a + (b - a) * (float(i) / EdgeSamples);
+    uv[EdgeSamples] = b;
+    Vec3 P[EdgeSamples + 1];
+    prim.positions(0, EdgeSamples + 1, uv, P);
+    float eps = eyeEpsilon(camera_);
+    float length = 0;
+    Vec3 prev{0.0f};
+    for (int i = 0; i <= EdgeSamples; ++i) {
+        if (camera_.projection == ProjectionKind::Perspective && P[i].z < eps) return -1;
+        Vec3 r = camera_.rasterFromCamera(P[i]);
+        if (i > 0) length += glm::length(Vec2(r.x - prev.x, r.y - prev.y));
+        prev = r;
+    }
+    float rate = std::sqrt(std::max(prim.attributes->shadingRate, 1e-4f));
+    double segments = std::ceil(double(length) / rate);
+    if (!std::isfinite(segments)) return -1;
+    return int(std::clamp(segments, 1.0, 1e8));
+}
+
+void Dicer::finalizeEdge(const Primitive &prim, Edge &edge) const {
+    if (edge.isFinal) return;
+    int rate = lineRate(prim, edge.a, edge.b);
+    if (rate > 0 && rate <= settings_.maxEdge) {
+        edge.isFinal = true;
+        edge.fa = edge.a;
+        edge.fb = edge.b;
+        edge.T = rate;
+        edge.k0 = 0;
+        edge.k1 = rate;
+    } else {
+        edge.estimate = rate < 0 ? 1 << 20 : rate;
+    }
+}
+
+Dicer::Verdict Dicer::classify(Piece &piece) const {
+    if (!bound(piece)) return Verdict::Cull;
+    const Primitive &prim = *piece.primitive;
+    // Every piece settles its edges, even one that eye-splits, so neighbours split them alike.
+    for (Edge &e : piece.edge) finalizeEdge(prim, e);
+    if (camera_.projection == ProjectionKind::Perspective && piece.minZ < eyeEpsilon(camera_))
+        return Verdict::EyeSplit;
+    for (const Edge &e : piece.edge)
+        if (!e.isFinal) return Verdict::Split;
+    // The interior can be larger than the edges show (a bulge): check the centre lines too.
+    int cu = lineRate(prim, piece.param(0, 0.5f), piece.param(1, 0.5f));
+    int cv = lineRate(prim, piece.param(0.5f, 0), piece.param(0.5f, 1));
+    if (cu < 0 || cv < 0 || cu > settings_.maxEdge || cv > settings_.maxEdge) return Verdict::Split;
+    int nu = std::max({piece.edge[Bottom].rate(), piece.edge[Top].rate(), cu, 1});
+    int nv = std::max({piece.edge[Left].rate(), piece.edge[Right].rate(), cv, 1});
+    return nu * nv <= settings_.gridSize ? Verdict::Dice : Verdict::Split;
+}
+
+// Split point on an edge: a vertex of a final edge (so the neighbour's vertices stay), or the
+// midpoint of one that is not final yet. Returns the two halves.
+static Vec2 splitEdge(const Edge &e, Edge *first, Edge *second) {
+    *first = e;
+    *second = e;
+    Vec2 p;
+    if (e.isFinal) {
+        int k = e.k0 + e.segments() / 2;
+        p = e.vertex(e.segments() / 2);
+        first->k1 = k;
+        second->k0 = k;
+    } else {
+        p = (e.a + e.b) * 0.5f;
+        first->estimate = second->estimate = 0;
+    }
+    first->b = p;
+    second->a = p;
+    return p;
+}
+
+void Dicer::splitPiece(const Piece &piece, bool alongU, Piece children[2]) const {
+    for (int c = 0; c < 2; ++c) {
+        children[c] = piece;
+        children[c].depth = piece.depth + 1;
+        children[c].index = piece.index * 2 + c;
+    }
+    Edge middle;
+    if (alongU) {  // a new line from the bottom edge to the top edge
+        Edge b0, b1, t0, t1;
+        Vec2 pb = splitEdge(piece.edge[Bottom], &b0, &b1);
+        Vec2 pt = splitEdge(piece.edge[Top], &t0, &t1);
+        middle.a = pb;
+        middle.b = pt;
+        Piece &l = children[0], &r = children[1];
+        l.corner[1] = pb, l.corner[3] = pt;
+        l.edge[Bottom] = b0, l.edge[Top] = t0, l.edge[Right] = middle;
+        r.corner[0] = pb, r.corner[2] = pt;
+        r.edge[Bottom] = b1, r.edge[Top] = t1, r.edge[Left] = middle;
+    } else {  // a new line from the left edge to the right edge
+        Edge l0, l1, r0, r1;
+        Vec2 pl = splitEdge(piece.edge[Left], &l0, &l1);
+        Vec2 pr = splitEdge(piece.edge[Right], &r0, &r1);
+        middle.a = pl;
+        middle.b = pr;
+        Piece &lo = children[0], &hi = children[1];
+        lo.corner[2] = pl, lo.corner[3] = pr;
+        lo.edge[Left] = l0, lo.edge[Right] = r0, lo.edge[Top] = middle;
+        hi.corner[0] = pl, hi.corner[1] = pr;
+        hi.edge[Left] = l1, hi.edge[Right] = r1, hi.edge[Bottom] = middle;
+    }
+}
+
+void Dicer::split(const Primitive &prim, std::vector<Piece> &out) const {
+    Piece root;
+    root.primitive = &prim;
+    root.corner[0] = Vec2(0, 0), root.corner[1] = Vec2(1, 0);
+    root.corner[2] = Vec2(0, 1), root.corner[3] = Vec2(1, 1);
+    root.edge[Bottom].a = root.corner[0], root.edge[Bottom].b = root.corner[1];
+    root.edge[Top].a = root.corner[2], root.edge[Top].b = root.corner[3];
+    root.edge[Left].a = root.corner[0], root.edge[Left].b = root.corner[2];
+    root.edge[Right].a = root.corner[1], root.edge[Right].b = root.corner[3];
+    root.index = 1;
+
+    std::vector<Piece> stack{root};
+    while (!stack.empty()) {
+        Piece piece = stack.back();
+        stack.pop_back();
+        Verdict verdict = classify(piece);
+        if (verdict == Verdict::Cull) continue;
+        if (verdict == Verdict::Dice) {
+            out.push_back(piece);
+            continue;
+        }
+        if (piece.depth >= settings_.maxDepth) {
+            diagnostics_.warningOnce("splitdepth", prim.where,
+                                     "primitive split too often (degenerate or huge on screen); "
+                                     "part of it is not rendered");
+            continue;
+        }
+        bool alongU;
+        if (verdict == Verdict::EyeSplit) {
+            if (piece.eyeSplits >= settings_.eyeSplits) {
+                diagnostics_.warningOnce("eyesplits", prim.where,
+                                         "eye-split limit reached: a piece crossing the eye plane "
+                                         "is not rendered (raise Option \"limits\" \"eyesplits\")");
+                continue;
+            }
+            ++piece.eyeSplits;
+            alongU = (piece.eyeSplits & 1) != 0;  // alternate so both directions shrink
+        } else {
+            int ru = std::max(piece.edge[Bottom].rate(), piece.edge[Top].rate());
+            int rv = std::max(piece.edge[Left].rate(), piece.edge[Right].rate());
+            alongU = ru >= rv;
+        }
+        Piece children[2];
+        splitPiece(piece, alongU, children);
+        // Push in reverse so the stack pops them in order.
+        stack.push_back(children[1]);
+        stack.push_back(children[0]);
+    }
+}
+
+}  // namespace penumbra

@@ -1,0 +1,33 @@
+// RenderMan pixel filters (box, triangle, catmull-rom, gaussian, sinc, mitchell), tabulated.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "renderer/scene/options.h"
+
+namespace penumbra {
+
+bool isKnownFilter(const std::string &name);
+// The filter's value at offset (x, y) pixels from the pixel centre, within its widths.
+float evaluateFilter(const PixelFilterSpec &spec, float x, float y);
+
+// A table of filter weights over the filter's support, so the film pays no exp() per sample.
+class FilterTable {
+public:
+    explicit FilterTable(const PixelFilterSpec &spec);
+    float radiusX() const { return rx_; }
+    float radiusY() const { return ry_; }
+    float weight(float dx, float dy) const {
+        float fx = (dx + rx_) * scaleX_, fy = (dy + ry_) * scaleY_;
+        if (fx < 0 || fy < 0 || fx >= Size || fy >= Size) return 0;
+        return table_[int(fy) * Size + int(fx)];
+    }
+
+private:
+    static constexpr int Size = 64;
+    float rx_, ry_, scaleX_, scaleY_;
+    std::vector<float> table_;
+};
+
+}  // namespace penumbra

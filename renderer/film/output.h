@@ -1,0 +1,27 @@
+// Writes a Display from the film: channels by mode, exposure, quantize and dither; TIFF, PNG,
+// OpenEXR through OIIO, and depth files (zfile, shadow) with their camera matrices.
+#pragma once
+
+#include <string>
+
+#include "renderer/film/film.h"
+#include "renderer/scene/options.h"
+#include "renderer/util/diagnostics.h"
+
+namespace penumbra {
+
+struct DisplayMatrices {
+    Mat4 cameraFromWorld{1.0};
+    Mat4 screenFromWorld{1.0};  // NDC-style screen space of the shadow lookup
+};
+
+// Channel names a Display mode asks for ("rgba", "z", "N", "float myval", ...).
+std::vector<std::string> displayChannels(const std::string &mode);
+bool isFileDisplayType(const std::string &type);
+bool isDepthDisplayType(const std::string &type);
+
+// Writes one display; returns false (after a warning) when it cannot.
+bool writeDisplay(const DisplaySpec &display, const Film &film, const Options &options,
+                  const DisplayMatrices &matrices, uint64_t seed, Diagnostics &diagnostics);
+
+}  // namespace penumbra

@@ -1,0 +1,309 @@
+#include "renderer/geometry/builders.h"
+
+#include <algorithm>
+#include <map>
+
+#include "renderer/geometry/triangulate.h"
+
+namespace penumbra {
+
+std::vector<Primvar> collectPrimvars(const ParamList &params, const PrimvarCounts &counts,
+                                     const SourceLocation &where, Diagnostics &diagnostics) {
+    std::vector<Primvar> out;
+    for (const Param &p : params.params) {
+        if (!p.declared) {
+            diagnostics.warningOnce("undeclared:" + p.name, where,
+                                    "undeclared primitive variable \"" + p.name + "\" ignored");
+            continue;
+        }
+        if (p.decl.type == VarType::String) continue;
+        size_t expected = 1;
+        switch (p.decl.cls) {
+            case VarClass::Constant: expected = 1; break;
+            case VarClass::Uniform: expected = counts.uniform; break;
+            case VarClass::Varying: expected = counts.varying; break;
+            case VarClass::Vertex: expected = counts.vertex; break;
+            case VarClass::FaceVarying:
+            case VarClass::FaceVertex: expected = counts.facevarying; break;
+        }
+        size_t got = p.floats.size() / size_t(p.decl.components());
+        if (got != expected)
+            throw RibError(where, "primitive variable \"" + p.name + "\" has " +
+                                      std::to_string(got) + " values, expected " +
+                                      std::to_string(expected));
+        Primvar v;
+        v.name = p.name;
+        v.decl = p.decl;
+        v.data = p.floats;
+        out.push_back(std::move(v));
+    }
+    return out;
+}
+
+namespace {
+
+// Positions from "P" or "Pw" (homogeneous, divided through).
+std::vector<Vec3> positionsOf(const std::vector<Primvar> &vars, const SourceLocation &where) {
+    for (const Primvar &v : vars) {
+        if (v.name == "P" && v.decl.components() == 3) {
+            std::vector<Vec3> P(v.data.size() / 3);
+            for (size_t i = 0; i < P.size(); ++i)
+                P[i] = Vec3(v.data[3 * i], v.data[3 * i + 1], v.data[3 * i + 2]);
+            return P;
+        }
+        if (v.name == "Pw" && v.decl.components() == 4) {
+            std::vector<Vec3> P(v.data.size() / 4);
+            for (size_t i = 0; i < P.size(); ++i) {
+                float w = v.data[4 * i + 3];
+                if (w == 0) throw RibError(where, "\"Pw\" has a zero weight");
+                P[i] = Vec3(v.data[4 * i], v.data[4 * i + 1], v.data[4 * i + 2]) / w;
+            }
+            return P;
+        }
+    }
+    throw RibError(where, "geometry has no \"P\"");
+}
+
+// Which source element each class reads for one shape.
+struct SliceIndices {
+    int uniform = 0;
+    std::vector<int> varying, vertex, facevarying;
+};
+
+std::vector<Primvar> sliceVars(const std::vector<Primvar> &vars, const SliceIndices &ix) {
+    std::vector<Primvar> out;
+    for (const Primvar &v : vars) {
+        if (v.name == "P" || v.name == "Pw") continue;
+        int c = v.decl.components();
+        Primvar s;
+        s.name = v.name;
+        s.decl = v.decl;
+        auto take = [&](int element) {
+            s.data.insert(s.data.end(), v.data.begin() + size_t(element) * c,
+                          v.data.begin() + size_t(element + 1) * c);
+        };
+        switch (v.decl.cls) {
+            case VarClass::Constant: take(0); break;
+            case VarClass::Uniform: take(ix.uniform); break;
+            case VarClass::Varying:
+                for (int e : ix.varying) take(e);
+                break;
+            case VarClass::Vertex:
+                for (int e : ix.vertex) take(e);
+                break;
+            default:
+                for (int e : ix.facevarying) take(e);
+                s.decl.cls = VarClass::Varying;  // four corners once sliced
+                break;
+        }
+        out.push_back(std::move(s));
+    }
+    return out;
+}
+
+bool hasVar(const std::vector<Primvar> &vars, const char *name) {
+    for (const Primvar &v : vars)
+        if (v.name == name) return true;
+    return false;
+}
+
+}  // namespace
+
+ShapeList buildQuadric(QuadricKind kind, const std::vector<float> &args, const ParamList &params,
+                       const SourceLocation &where, Diagnostics &diagnostics) {
+    std::vector<Primvar> vars = collectPrimvars(params, PrimvarCounts{}, where, diagnostics);
+    auto shape = makeQuadric(kind, args);
+    SliceIndices ix;
+    ix.varying = ix.vertex = ix.facevarying = {0, 1, 2, 3};
+    shape->primvars = sliceVars(vars, ix);
+    return {shape};
+}
+
+ShapeList buildPatch(const std::string &type, const ParamList &params, const Attributes &attrs,
+                     const SourceLocation &where, Diagnostics &diagnostics) {
+    bool bicubic = type == "bicubic";
+    if (!bicubic && type != "bilinear")
+        throw RibError(where, "Patch: unknown type \"" + type + "\"");
+    PrimvarCounts counts;
+    counts.vertex = bicubic ? 16 : 4;
+    std::vector<Primvar> vars = collectPrimvars(params, counts, where, diagnostics);
+    std::vector<Vec3> P = positionsOf(vars, where);
+    SliceIndices ix;
+    ix.varying = ix.facevarying = {0, 1, 2, 3};
+    std::shared_ptr<Shape> shape;
+    if (bicubic) {
+        shape = makeBicubicPatch(P.data(), attrs.uBasis, attrs.vBasis);
+        for (int i = 0; i < 16; ++i) ix.vertex.push_back(i);
+    } else {
+        shape = makeBilinearPatch(P.data());
+        ix.vertex = {0, 1, 2, 3};
+    }
+    shape->primvars = sliceVars(vars, ix);
+    return {shape};
+}
+
+ShapeList buildPatchMesh(const std::string &type, int nu, const std::string &uwrap, int nv,
+                         const std::string &vwrap, const ParamList &params,
+                         const Attributes &attrs, const SourceLocation &where,
+                         Diagnostics &diagnostics) {
+    bool bicubic = type == "bicubic";
+    if (!bicubic && type != "bilinear")
+        throw RibError(where, "PatchMesh: unknown type \"" + type + "\"");
+    bool uper = uwrap == "periodic", vper = vwrap == "periodic";
+    if ((!uper && uwrap != "nonperiodic") || (!vper && vwrap != "nonperiodic"))
+        throw RibError(where, "PatchMesh: wrap must be \"periodic\" or \"nonperiodic\"");
+    int ustep = bicubic ? attrs.uBasis.step : 1, vstep = bicubic ? attrs.vBasis.step : 1;
+    auto patches = [&](int n, bool periodic, int step) {
+        if (!bicubic) return periodic ? n : n - 1;
+        return periodic ? n / step : (n - 4) / step + 1;
+    };
+    int minimum = bicubic ? 4 : 2;
+    if (nu < (uper ? 1 : minimum) || nv < (vper ? 1 : minimum))
+        throw RibError(where, "PatchMesh: too few control points (" + std::to_string(nu) + " x " +
+                                  std::to_string(nv) + ")");
+    int npu = patches(nu, uper, ustep), npv = patches(nv, vper, vstep);
+    if (npu < 1 || npv < 1) throw RibError(where, "PatchMesh: no complete patch");
+    int nvaryU = uper ? npu : npu + 1, nvaryV = vper ? npv : npv + 1;
+    PrimvarCounts counts;
+    counts.uniform = size_t(npu) * npv;
+    counts.vertex = size_t(nu) * nv;
+    counts.varying = counts.facevarying = size_t(nvaryU) * nvaryV;
+    std::vector<Primvar> vars = collectPrimvars(params, counts, where, diagnostics);
+    std::vector<Vec3> P = positionsOf(vars, where);
+    bool addST = !hasVar(vars, "st") && !hasVar(vars, "s") && !hasVar(vars, "t");
+
+    ShapeList out;
+    for (int pv = 0; pv < npv; ++pv)
+        for (int pu = 0; pu < npu; ++pu) {
+            SliceIndices ix;
+            ix.uniform = pv * npu + pu;
+            for (int dj = 0; dj < 2; ++dj)
+                for (int di = 0; di < 2; ++di)
+                    ix.varying.push_back(((pv + dj) % nvaryV) * nvaryU + (pu + di) % nvaryU);
+            ix.facevarying = ix.varying;
+            std::shared_ptr<Shape> shape;
+            if (bicubic) {
+                Vec3 cp[16];
+                for (int j = 0; j < 4; ++j)
+                    for (int k = 0; k < 4; ++k) {
+                        int idx = ((pv * vstep + j) % nv) * nu + (pu * ustep + k) % nu;
+                        cp[j * 4 + k] = P[idx];
+                        ix.vertex.push_back(idx);
+                    }
+                shape = makeBicubicPatch(cp, attrs.uBasis, attrs.vBasis);
+            } else {
+                Vec3 cp[4];
+                int c = 0;
+                for (int j = 0; j < 2; ++j)
+                    for (int k = 0; k < 2; ++k) {
+                        int idx = ((pv + j) % nv) * nu + (pu + k) % nu;
+                        cp[c++] = P[idx];
+                        ix.vertex.push_back(idx);
+                    }
+                shape = makeBilinearPatch(cp);
+            }
+            shape->primvars = sliceVars(vars, ix);
+            if (addST) {
+                // Texture coordinates run over the whole mesh, as RI defines u and v there.
+                Primvar st;
+                st.name = "st";
+                st.decl.cls = VarClass::Varying;
+                st.decl.type = VarType::Float;
+                st.decl.arraySize = 2;
+                for (int dj = 0; dj < 2; ++dj)
+                    for (int di = 0; di < 2; ++di) {
+                        st.data.push_back(float(pu + di) / npu);
+                        st.data.push_back(float(pv + dj) / npv);
+                    }
+                shape->primvars.push_back(std::move(st));
+            }
+            out.push_back(shape);
+        }
+    return out;
+}
+
+ShapeList buildPolygons(const std::vector<std::vector<std::vector<int>>> &polygons,
+                        const ParamList &params, const SourceLocation &where,
+                        Diagnostics &diagnostics) {
+    int maxIndex = -1;
+    size_t corners = 0;
+    for (const auto &poly : polygons)
+        for (const auto &loop : poly) {
+            for (int i : loop) {
+                if (i < 0) throw RibError(where, "negative vertex index " + std::to_string(i));
+                maxIndex = std::max(maxIndex, i);
+            }
+            corners += loop.size();
+        }
+    PrimvarCounts counts;
+    counts.uniform = polygons.size();
+    counts.vertex = counts.varying = size_t(maxIndex + 1);
+    counts.facevarying = corners;
+    std::vector<Primvar> vars = collectPrimvars(params, counts, where, diagnostics);
+    std::vector<Vec3> P = positionsOf(vars, where);
+    if (int(P.size()) <= maxIndex)
+        throw RibError(where, "vertex index " + std::to_string(maxIndex) + " out of range (" +
+                                  std::to_string(P.size()) + " points)");
+
+    ShapeList out;
+    size_t cornerBase = 0;
+    for (size_t p = 0; p < polygons.size(); ++p) {
+        const auto &loops = polygons[p];
+        // Face-varying index of each (loop, corner): corners are numbered in order.
+        std::map<std::pair<size_t, size_t>, int> fv;
+        std::vector<int> flatIndex;  // vertex index per flattened corner
+        size_t c = cornerBase;
+        for (size_t l = 0; l < loops.size(); ++l)
+            for (size_t k = 0; k < loops[l].size(); ++k) fv[{l, k}] = int(c++);
+        // Triangulate over corner ids so face-varying values follow the corners.
+        std::vector<Vec3> cornerP;
+        std::vector<int> cornerVertex, cornerFv;
+        std::vector<std::vector<int>> cornerLoops;
+        for (size_t l = 0; l < loops.size(); ++l) {
+            std::vector<int> loop;
+            for (size_t k = 0; k < loops[l].size(); ++k) {
+                loop.push_back(int(cornerP.size()));
+                cornerP.push_back(P[loops[l][k]]);
+                cornerVertex.push_back(loops[l][k]);
+                cornerFv.push_back(fv[{l, k}]);
+            }
+            cornerLoops.push_back(loop);
+        }
+        cornerBase = c;
+        auto emit = [&](const int idx[4]) {
+            Vec3 cp[4] = {cornerP[idx[0]], cornerP[idx[1]], cornerP[idx[2]], cornerP[idx[3]]};
+            auto shape = makeBilinearPatch(cp);
+            SliceIndices ix;
+            ix.uniform = int(p);
+            for (int k = 0; k < 4; ++k) {
+                ix.vertex.push_back(cornerVertex[idx[k]]);
+                ix.facevarying.push_back(cornerFv[idx[k]]);
+            }
+            ix.varying = ix.vertex;
+            shape->primvars = sliceVars(vars, ix);
+            out.push_back(shape);
+        };
+        // A convex planar quad stays one bilinear patch; everything else becomes triangles.
+        if (loops.size() == 1 && loops[0].size() == 4) {
+            Vec3 n = loopNormal(cornerP, cornerLoops[0]);
+            bool convex = glm::dot(n, n) > 0;
+            for (int k = 0; k < 4 && convex; ++k) {
+                Vec3 e = glm::cross(cornerP[(k + 1) % 4] - cornerP[k],
+                                    cornerP[(k + 2) % 4] - cornerP[(k + 1) % 4]);
+                if (glm::dot(e, n) <= 0) convex = false;
+            }
+            if (convex) {
+                const int quad[4] = {0, 1, 3, 2};
+                emit(quad);
+                continue;
+            }
+        }
+        for (const auto &t : triangulatePolygon(cornerP, cornerLoops)) {
+            const int tri[4] = {t[0], t[1], t[2], t[2]};
+            emit(tri);
+        }
+    }
+    return out;
+}
+
+}  // namespace penumbra

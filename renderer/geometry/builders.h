@@ -1,0 +1,38 @@
+// RIB geometry requests to shapes: validates primitive variables and slices them per shape.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "renderer/geometry/shape.h"
+#include "renderer/scene/attributes.h"
+#include "renderer/scene/declarations.h"
+#include "renderer/util/diagnostics.h"
+
+namespace penumbra {
+
+// How many values each class of variable must have for one primitive.
+struct PrimvarCounts {
+    size_t uniform = 1, varying = 4, vertex = 4, facevarying = 4;
+};
+
+// Declared variables of a parameter list, with their value counts checked (FILE:LINE errors).
+std::vector<Primvar> collectPrimvars(const ParamList &params, const PrimvarCounts &counts,
+                                     const SourceLocation &where, Diagnostics &diagnostics);
+
+using ShapeList = std::vector<std::shared_ptr<Shape>>;
+
+ShapeList buildQuadric(QuadricKind kind, const std::vector<float> &args, const ParamList &params,
+                       const SourceLocation &where, Diagnostics &diagnostics);
+ShapeList buildPatch(const std::string &type, const ParamList &params, const Attributes &attrs,
+                     const SourceLocation &where, Diagnostics &diagnostics);
+ShapeList buildPatchMesh(const std::string &type, int nu, const std::string &uwrap, int nv,
+                         const std::string &vwrap, const ParamList &params,
+                         const Attributes &attrs, const SourceLocation &where,
+                         Diagnostics &diagnostics);
+// polygons[p] = its loops; loops hold vertex indices; facevarying values run over all corners.
+ShapeList buildPolygons(const std::vector<std::vector<std::vector<int>>> &polygons,
+                        const ParamList &params, const SourceLocation &where,
+                        Diagnostics &diagnostics);
+
+}  // namespace penumbra

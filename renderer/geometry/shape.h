@@ -1,0 +1,50 @@
+// A parametric surface over (u,v) in [0,1]^2, in object space: what dicing evaluates.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/scene/declarations.h"
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+// A primitive variable, already sliced to one shape: constant and uniform hold one value,
+// varying and facevarying the four corners (u0v0 u1v0 u0v1 u1v1), vertex the shape's own layout.
+struct Primvar {
+    std::string name;
+    VarDecl decl;
+    std::vector<float> data;
+};
+
+class Shape {
+public:
+    virtual ~Shape() = default;
+    // Positions and (when not null) derivatives at n parameter points.
+    virtual void evaluate(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const = 0;
+    // Vertex-class variables; the default interpolates four corner values bilinearly.
+    virtual void interpolateVertex(const Primvar &var, int n, const Vec2 *uv, float *out) const;
+    // True when the surface is flat between its corners, so sampled bounds need no padding.
+    virtual bool isPlanar() const { return false; }
+
+    std::vector<Primvar> primvars;
+};
+
+// Bilinear interpolation of four corner values (u0v0 u1v0 u0v1 u1v1) of `comps` floats each.
+void interpolateCorners(const float *corners, int comps, int n, const Vec2 *uv, float *out);
+
+enum class QuadricKind { Sphere, Cylinder, Cone, Disk, Paraboloid, Hyperboloid, Torus };
+
+// Quadrics in RI 3.2 parameterisation; angles in degrees as RIB gives them.
+std::shared_ptr<Shape> makeQuadric(QuadricKind kind, const std::vector<float> &args);
+
+// Bilinear patch with corners P00 P10 P01 P11 (u fastest, as RIB orders them).
+std::shared_ptr<Shape> makeBilinearPatch(const Vec3 corners[4]);
+
+struct Basis;
+// Bicubic patch: 16 control points, u fastest, evaluated with the two bases.
+std::shared_ptr<Shape> makeBicubicPatch(const Vec3 points[16], const Basis &uBasis,
+                                        const Basis &vBasis);
+
+}  // namespace penumbra

@@ -1,0 +1,82 @@
+// The stochastic hider, usable without a scene: feed micropolygon grids (motion keys, depth,
+// values) and a sample set; read coverage, depth and composited values per sample.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "renderer/hider/samples.h"
+#include "renderer/scene/options.h"
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+// A grid of (nu x nv) micropolygons over (nu+1) x (nv+1) vertices, u fastest.
+struct MicroGrid {
+    int nu = 0, nv = 0;
+    std::vector<float> keyTimes{0.0f};  // one key: static
+    // Per key: raster x, raster y and camera-space depth of every vertex.
+    std::vector<const Vec3 *> positions;
+    const Color *Ci = nullptr;  // per vertex, premultiplied by opacity
+    const Color *Oi = nullptr;
+    int channelCount = 0;           // extra values per vertex (output variables)
+    const float *channels = nullptr;
+    const uint8_t *skip = nullptr;  // per micropolygon: 1 to ignore (backfacing, clipped)
+    bool matte = false;
+    bool smooth = false;  // Gouraud across the micropolygon, else the colour of its first vertex
+};
+
+struct HiderSettings {
+    DepthFilter depthFilter = DepthFilter::Min;
+    int channelCount = 0;
+    float nearClip = 0, farClip = 1e30f;
+    // Lens: raster shift per unit lens offset is lensScale * (1/focaldistance - 1/z).
+    bool depthOfField = false;
+    float lensScaleX = 0, lensScaleY = 0, invFocalDistance = 0;
+};
+
+struct HiderCounters {
+    uint64_t micropolygons = 0, sampleTests = 0, sampleHits = 0;
+};
+
+class Hider {
+public:
+    Hider(const HiderSettings &settings, const SampleSet &samples);
+    void insert(const MicroGrid &grid);
+    // Composites transparent layers in depth order; call once, after the last insert.
+    void resolve();
+
+    // Per sample, after resolve(): colour (3), alpha, depth (infinity where nothing), channels.
+    const float *color(size_t sample) const { return &color_[3 * sample]; }
+    float alpha(size_t sample) const { return alpha_[sample]; }
+    float depth(size_t sample) const;
+    const float *channels(size_t sample) const { return &channelOut_[sample * channels_]; }
+    const SampleSet &samples() const { return samples_; }
+    const HiderCounters &counters() const { return counters_; }
+
+private:
+    struct Fragment {
+        float z;
+        int next;  // index of the next fragment of the same sample, -1 at the end
+        bool matte;
+        size_t values;  // offset into fragmentValues_: Ci (3), Oi (3), channels
+    };
+    void store(size_t sample, float z, const float *values, bool opaque, bool matte);
+    template <bool Moving, bool Lens>
+    void insertMicropolygon(const MicroGrid &g, int i, int j);
+
+    HiderSettings settings_;
+    const SampleSet &samples_;
+    int channels_;
+    int stride_;  // values per sample: Ci, Oi, channels
+    std::vector<float> opaqueZ_, secondZ_, opaqueValues_;
+    std::vector<uint8_t> opaqueMatte_;
+    std::vector<int> firstFragment_;
+    std::vector<Fragment> fragments_;
+    std::vector<float> fragmentValues_;
+    std::vector<float> color_, alpha_, channelOut_, nearestZ_;
+    HiderCounters counters_;
+    std::vector<float> scratch_;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,69 @@
+#include "renderer/hider/samples.h"
+
+#include <numeric>
+
+#include "renderer/util/random.h"
+
+namespace penumbra {
+
+Vec2 concentricDisk(float u, float v) {
+    float a = 2 * u - 1, b = 2 * v - 1;
+    if (a == 0 && b == 0) return Vec2(0, 0);
+    float r, phi;
+    if (std::abs(a) > std::abs(b)) {
+        r = a;
+        phi = (Pi / 4) * (b / a);
+    } else {
+        r = b;
+        phi = (Pi / 2) - (Pi / 4) * (a / b);
+    }
+    return Vec2(r * std::cos(phi), r * std::sin(phi));
+}
+
+void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &out) {
+    int N = s.perPixel();
+    size_t total = size_t(rect.width()) * rect.height() * N;
+    out.rect = rect;
+    out.perPixel = N;
+    out.shutterOpen = s.shutterOpen;
+    out.shutterClose = s.shutterClose;
+    out.x.resize(total), out.y.resize(total), out.time.resize(total);
+    out.lensU.resize(total), out.lensV.resize(total);
+    std::vector<int> timeStratum(N), lensStratum(N);
+    float duration = s.shutterClose - s.shutterOpen;
+    for (int py = rect.y0; py < rect.y1; ++py)
+        for (int px = rect.x0; px < rect.x1; ++px) {
+            Rng rng(hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)), uint64_t(uint32_t(py)),
+                               s.seed));
+            auto jitter = [&]() { return s.jitter ? rng.uniform() : 0.5f; };
+            // Independent permutations: time stratum and lens stratum of image stratum i.
+            std::iota(timeStratum.begin(), timeStratum.end(), 0);
+            std::iota(lensStratum.begin(), lensStratum.end(), 0);
+            for (int i = N - 1; i > 0; --i) {
+                std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
+                std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+            }
+            size_t base = out.pixelIndex(px, py) * N;
+            for (int i = 0; i < N; ++i) {
+                int sx = i % s.nx, sy = i / s.nx;
+                // Stored at the index of its time stratum: time-sorted within the pixel.
+                size_t k = base + timeStratum[i];
+                out.x[k] = px + (sx + jitter()) / s.nx;
+                out.y[k] = py + (sy + jitter()) / s.ny;
+                float tj = jitter();
+                out.time[k] = s.motion ? s.shutterOpen + duration * (timeStratum[i] + tj) / N
+                                       : s.shutterOpen;
+                if (s.lens) {
+                    int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
+                    float lu = (lx + jitter()) / s.nx, lv = (ly + jitter()) / s.ny;
+                    Vec2 d = concentricDisk(lu, lv);
+                    out.lensU[k] = d.x;
+                    out.lensV[k] = d.y;
+                } else {
+                    out.lensU[k] = out.lensV[k] = 0;
+                }
+            }
+        }
+}
+
+}  // namespace penumbra

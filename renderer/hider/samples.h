@@ -1,0 +1,42 @@
+// Per-pixel sample sets: stratified, jittered image positions; times and lens positions in
+// their own strata, shuffled independently per pixel so no time is tied to a sub-pixel row.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+struct SampleSettings {
+    int nx = 2, ny = 2;
+    bool jitter = true;
+    bool motion = false;  // sample times in [shutterOpen, shutterClose]
+    float shutterOpen = 0, shutterClose = 0;
+    bool lens = false;  // sample lens positions on the unit disk
+    uint64_t seed = 0;
+    int frame = 0;
+    int perPixel() const { return nx * ny; }
+};
+
+// Samples for a rectangle of pixels; within each pixel, samples are ordered by time stratum,
+// so a time interval of the shutter is a contiguous run of sample indices.
+struct SampleSet {
+    PixelRect rect;
+    int perPixel = 0;
+    float shutterOpen = 0, shutterClose = 0;
+    std::vector<float> x, y, time, lensU, lensV;
+    size_t pixelIndex(int px, int py) const {
+        return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
+    }
+    size_t size() const { return x.size(); }
+};
+
+void generateSamples(const SampleSettings &settings, const PixelRect &rect, SampleSet &out);
+
+// Shirley and Chiu's concentric map of the unit square to the unit disk (area-preserving).
+Vec2 concentricDisk(float u, float v);
+
+}  // namespace penumbra

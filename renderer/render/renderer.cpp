@@ -1,0 +1,286 @@
+#include "renderer/render/renderer.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <unistd.h>
+
+#include "renderer/dicing/dicer.h"
+#include "renderer/film/film.h"
+#include "renderer/film/output.h"
+#include "renderer/hider/hider.h"
+#include "renderer/render/shadegrid.h"
+#include "renderer/scene/camera.h"
+#include "shading/texture.h"
+
+namespace penumbra {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+}
+
+// Atomic seconds accumulated over worker threads.
+struct StageTimer {
+    std::atomic<int64_t> nanos{0};
+    void add(Clock::time_point a, Clock::time_point b) {
+        nanos += std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
+    }
+    double secondsValue() const { return double(nanos.load()) * 1e-9; }
+};
+
+// A piece's grid, diced and shaded by the first bucket that needs it and freed after the last.
+struct PieceSlot {
+    std::mutex mutex;
+    std::shared_ptr<ShadedGrid> grid;
+    bool done = false;
+    std::atomic<int> buckets{0};
+};
+
+ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
+    ChannelLayout layout;
+    for (const DisplaySpec &d : options.displays) {
+        if (isDepthDisplayType(d.type)) continue;
+        std::string mode = d.mode;
+        std::string type;
+        if (size_t sp = mode.rfind(' '); sp != std::string::npos) {
+            type = mode.substr(0, sp);
+            mode = mode.substr(sp + 1);
+        }
+        if (mode.find_first_not_of("rgbaz") == std::string::npos) continue;
+        if (layout.find(mode)) continue;
+        int comps = standardOutputComponents(mode);
+        if (comps == 0) {
+            bool three = type.find("color") != std::string::npos ||
+                         type.find("point") != std::string::npos ||
+                         type.find("normal") != std::string::npos ||
+                         type.find("vector") != std::string::npos;
+            comps = three ? 3 : 1;
+            if (type.empty())
+                diagnostics.warningOnce("aovtype:" + mode, d.where,
+                                        "output variable \"" + mode + "\" has no type; taken as float");
+        }
+        layout.aovs.push_back({mode, comps, layout.aovFloats});
+        layout.aovFloats += comps;
+    }
+    return layout;
+}
+
+}  // namespace
+
+FrameStats renderFrame(const Scene &scene, const RenderSettings &settings, Diagnostics &diagnostics) {
+    auto start = Clock::now();
+    const Options &options = scene.options;
+    FrameStats stats;
+    stats.frame = scene.frame;
+    stats.primitives = scene.primitives.size();
+
+    int threads = settings.threads > 0 ? settings.threads
+                                       : int(std::max(1u, std::thread::hardware_concurrency()));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+
+    Camera camera = Camera::fromOptions(options);
+    ChannelLayout layout = layoutFor(options, diagnostics);
+    Film film(options.xres, options.yres, options.filter, layout);
+    std::vector<std::string> texturePath;
+    if (auto it = options.searchPaths.find("texture"); it != options.searchPaths.end())
+        texturePath = it->second;
+    TextureService textures(diagnostics, texturePath);
+
+    bool motion = options.motionBlur();
+    stats.cameraMotion = motion && options.cameraFromWorld.isMoving();
+    for (const Primitive &p : scene.primitives) stats.motionPrimitives += motion && p.isMoving();
+    stats.depthOfField = camera.depthOfField;
+
+    // 1. Split every primitive into diceable pieces, in parallel, in primitive order.
+    DiceSettings dice;
+    dice.gridSize = options.gridSize;
+    dice.maxEdge = std::max(1, int(std::sqrt(double(options.gridSize))));
+    dice.eyeSplits = options.eyeSplits;
+    dice.marginX = options.filter.xwidth / 2 + 1;
+    dice.marginY = options.filter.ywidth / 2 + 1;
+    Dicer dicer(camera, dice, diagnostics);
+    std::vector<std::vector<Piece>> perPrimitive(scene.primitives.size());
+    StageTimer diceTime, shadeTime, hideTime, filterTime;
+    tbb::parallel_for(size_t(0), scene.primitives.size(), [&](size_t i) {
+        auto t0 = Clock::now();
+        dicer.split(scene.primitives[i], perPrimitive[i]);
+        diceTime.add(t0, Clock::now());
+    });
+    std::vector<Piece> pieces;
+    for (auto &v : perPrimitive) pieces.insert(pieces.end(), v.begin(), v.end());
+    perPrimitive.clear();
+
+    // 2. Bin pieces to the buckets whose samples they can touch.
+    PixelRect crop = camera.crop;
+    int bw = options.bucketX, bh = options.bucketY;
+    int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
+    std::vector<std::vector<int>> bucketPieces(size_t(bx) * by);
+    std::unique_ptr<PieceSlot[]> slots(new PieceSlot[pieces.size()]);
+    for (size_t p = 0; p < pieces.size(); ++p) {
+        Bounds2f r = pieces[p].rasterBound;
+        PixelRect grow = film.sampleRect({0, 0, 0, 0});  // margin only
+        int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0, x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
+        int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0, y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
+        int cx0 = std::max(0, x0 / bw - (x0 < 0)), cx1 = std::min(bx - 1, x1 / bw);
+        int cy0 = std::max(0, y0 / bh - (y0 < 0)), cy1 = std::min(by - 1, y1 / bh);
+        if (x1 < 0 || y1 < 0) continue;
+        for (int j = std::max(cy0, 0); j <= cy1; ++j)
+            for (int i = std::max(cx0, 0); i <= cx1; ++i) {
+                bucketPieces[size_t(j) * bx + i].push_back(int(p));
+                ++slots[p].buckets;
+            }
+    }
+
+    // 3. Buckets in parallel; each pixel's samples come from its own seed.
+    SampleSettings sampling;
+    sampling.nx = options.pixelSamplesX;
+    sampling.ny = options.pixelSamplesY;
+    sampling.jitter = options.jitter;
+    sampling.motion = motion;
+    sampling.shutterOpen = options.shutterOpen;
+    sampling.shutterClose = options.shutterClose;
+    sampling.lens = camera.depthOfField;
+    sampling.seed = settings.seed;
+    sampling.frame = scene.frame;
+    HiderSettings hs;
+    hs.depthFilter = options.depthFilter;
+    hs.channelCount = layout.aovFloats;
+    hs.nearClip = camera.nearClip;
+    hs.farClip = camera.farClip;
+    hs.depthOfField = camera.depthOfField;
+    if (camera.depthOfField) {
+        hs.lensScaleX = camera.lensRadius * camera.screenScale * camera.rasterPerScreenX();
+        hs.lensScaleY = camera.lensRadius * camera.screenScale * camera.rasterPerScreenY();
+        hs.invFocalDistance = 1 / camera.focalDistance;
+    }
+
+    std::atomic<uint64_t> grids{0}, micropolygons{0}, shaded{0}, samples{0}, tests{0}, hits{0};
+    std::atomic<int> bucketsDone{0};
+    int bucketCount = bx * by;
+    std::mutex progressMutex;
+    auto frameStart = Clock::now();
+
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, bucketCount, 1),
+        [&](const tbb::blocked_range<int> &range) {
+            for (int b = range.begin(); b < range.end(); ++b) {
+                int i = b % bx, j = b / bx;
+                PixelRect pixels{crop.x0 + i * bw, crop.y0 + j * bh,
+                                 std::min(crop.x1, crop.x0 + (i + 1) * bw),
+                                 std::min(crop.y1, crop.y0 + (j + 1) * bh)};
+                PixelRect sampleRect = film.sampleRect(pixels);
+                SampleSet set;
+                generateSamples(sampling, sampleRect, set);
+                Hider hider(hs, set);
+                for (int p : bucketPieces[b]) {
+                    PieceSlot &slot = slots[p];
+                    std::shared_ptr<ShadedGrid> grid;
+                    {
+                        std::lock_guard lock(slot.mutex);
+                        if (!slot.done) {
+                            auto t0 = Clock::now();
+                            auto g = std::make_shared<ShadedGrid>();
+                            g->grid = dicer.dice(pieces[p]);
+                            auto t1 = Clock::now();
+                            shadeGrid(*g, scene, camera, layout, textures);
+                            shadeTime.add(t1, Clock::now());
+                            diceTime.add(t0, t1);
+                            ++grids;
+                            micropolygons += uint64_t(g->grid.nu) * g->grid.nv;
+                            shaded += uint64_t(g->grid.vertexCount());
+                            slot.grid = g;
+                            slot.done = true;
+                        }
+                        grid = slot.grid;
+                    }
+                    auto t0 = Clock::now();
+                    if (grid) hider.insert(grid->micro());
+                    hideTime.add(t0, Clock::now());
+                    if (--slot.buckets == 0) {
+                        std::lock_guard lock(slot.mutex);
+                        slot.grid.reset();
+                    }
+                }
+                auto t0 = Clock::now();
+                hider.resolve();
+                film.addBucket(hider, pixels);
+                filterTime.add(t0, Clock::now());
+                samples += uint64_t(pixels.width()) * pixels.height() * sampling.perPixel();
+                tests += hider.counters().sampleTests;
+                hits += hider.counters().sampleHits;
+                int done = ++bucketsDone;
+                if (settings.progress) {
+                    std::lock_guard lock(progressMutex);
+                    double el = seconds(frameStart, Clock::now());
+                    double eta = done > 0 ? el * (bucketCount - done) / done : 0;
+                    int width = 30, filled = width * done / std::max(1, bucketCount);
+                    std::fprintf(stderr, "\r[%-*s] %d/%d buckets  %.1fs elapsed  %.1fs left ",
+                                 width, std::string(size_t(filled), '#').c_str(), done,
+                                 bucketCount, el, eta);
+                    if (done == bucketCount) std::fprintf(stderr, "\n");
+                }
+            }
+        },
+        tbb::simple_partitioner());
+
+    // 4. Displays.
+    auto t0 = Clock::now();
+    DisplayMatrices matrices;
+    matrices.cameraFromWorld = options.cameraFromWorld.matrices[0];
+    {
+        // Screen space of the lookup: projection then the screen window, to [-1, 1].
+        Mat4 screenFromCamera(1.0);
+        float sw[4];
+        options.effectiveScreenWindow(sw);
+        double sx = 2.0 / (sw[1] - sw[0]), sy = 2.0 / (sw[3] - sw[2]);
+        double ox = -(sw[1] + sw[0]) / (sw[1] - sw[0]), oy = -(sw[3] + sw[2]) / (sw[3] - sw[2]);
+        if (camera.projection == ProjectionKind::Perspective) {
+            // Homogeneous: x' = s x, w' = z.
+            screenFromCamera = Mat4(0.0);
+            screenFromCamera[0][0] = camera.screenScale * sx;
+            screenFromCamera[1][1] = camera.screenScale * sy;
+            screenFromCamera[2][0] = ox;
+            screenFromCamera[2][1] = oy;
+            screenFromCamera[2][2] = 1;
+            screenFromCamera[2][3] = 1;
+        } else {
+            screenFromCamera[0][0] = sx, screenFromCamera[1][1] = sy;
+            screenFromCamera[3][0] = ox, screenFromCamera[3][1] = oy;
+        }
+        matrices.screenFromWorld = screenFromCamera * matrices.cameraFromWorld;
+    }
+    for (size_t d = 0; d < options.displays.size(); ++d) {
+        DisplaySpec display = options.displays[d];
+        if (d == 0 && !settings.outputOverride.empty()) display.name = settings.outputOverride;
+        writeDisplay(display, film, options, matrices, settings.seed, diagnostics);
+    }
+    auto end = Clock::now();
+    stats.output = seconds(t0, end);
+    stats.dice = diceTime.secondsValue();
+    stats.shade = shadeTime.secondsValue();
+    stats.hide = hideTime.secondsValue();
+    stats.filter = filterTime.secondsValue();
+    stats.total = seconds(start, end);
+    stats.grids = grids;
+    stats.micropolygons = micropolygons;
+    stats.shadedPoints = shaded;
+    stats.samples = samples;
+    stats.sampleTests = tests;
+    stats.sampleHits = hits;
+    stats.memoryPeakBytes = peakResidentBytes();
+    if (settings.summary)
+        std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
+                     scene.frame, options.xres, options.yres, (unsigned long long)stats.grids,
+                     (unsigned long long)stats.micropolygons, stats.total);
+    return stats;
+}
+
+}  // namespace penumbra

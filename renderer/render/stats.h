@@ -1,0 +1,23 @@
+// What a frame cost: stage times, counts, the effects it used, peak memory.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace penumbra {
+
+struct FrameStats {
+    int frame = 0;
+    double parse = 0, dice = 0, shade = 0, hide = 0, filter = 0, output = 0, total = 0;
+    uint64_t primitives = 0, grids = 0, micropolygons = 0, shadedPoints = 0, samples = 0,
+             sampleTests = 0, sampleHits = 0;
+    int motionPrimitives = 0;
+    bool cameraMotion = false, depthOfField = false;
+    uint64_t memoryPeakBytes = 0;
+};
+
+std::string statsJson(const std::vector<FrameStats> &frames);
+uint64_t peakResidentBytes();
+
+}  // namespace penumbra

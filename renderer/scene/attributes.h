@@ -1,0 +1,44 @@
+// Attributes a primitive captures at creation: a plain value, shared read-only by its pieces.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+class SurfaceShader;
+
+struct Basis {
+    float m[16];  // row-major, as RIB gives it: weights are [u^3 u^2 u 1] * M
+    int step = 3;
+    static Basis bezier();
+    static Basis bspline();
+    static Basis catmullRom();
+    static Basis hermite();
+    static Basis power();
+};
+
+struct Attributes {
+    Color color{1.0f}, opacity{1.0f};
+    std::shared_ptr<const SurfaceShader> surface;
+    std::string surfaceName = "defaultsurface";
+    float shadingRate = 1;
+    bool smoothShading = false;
+    bool matte = false;
+    int sides = 2;
+    bool orientationInside = false;  // RI "Orientation": outside (lh) or inside (rh)
+    Basis uBasis = Basis::bezier(), vBasis = Basis::bezier();
+    float textureCoordinates[8] = {0, 0, 1, 0, 0, 1, 1, 1};
+    std::vector<bool> lightsOn;  // indexed by scene light index
+    float motionFactor = 0, focusFactor = 0;
+    bool castsShadows = true;
+    float detailArea = -1;  // raster area of the Detail bound, -1 when none was given
+    bool hasDetailRange = false;
+    float detailRange[4] = {0, 0, 1e38f, 1e38f};
+    std::string name;
+};
+
+}  // namespace penumbra

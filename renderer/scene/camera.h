@@ -1,0 +1,43 @@
+// Camera space to raster space, the clipping planes and the thin lens.
+#pragma once
+
+#include "renderer/scene/options.h"
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+struct Camera {
+    ProjectionKind projection = ProjectionKind::Perspective;
+    float screenScale = 1;  // 1/tan(fov/2) for perspective, 1 for orthographic
+    float screenWindow[4] = {-1, 1, -1, 1};
+    int xres = 1, yres = 1;
+    float nearClip = 1e-10f, farClip = 1e30f;
+    // Thin lens: radius R = focallength / (2 fstop) and focal distance, camera units.
+    bool depthOfField = false;
+    float lensRadius = 0, focalDistance = 1;
+    PixelRect crop;  // pixels actually rendered
+
+    static Camera fromOptions(const Options &options);
+    // Raster x, y and camera depth z.
+    Vec3 rasterFromCamera(const Vec3 &p) const {
+        float sx = p.x * screenScale, sy = p.y * screenScale;
+        if (projection == ProjectionKind::Perspective) {
+            sx /= p.z;
+            sy /= p.z;
+        }
+        return Vec3((sx - screenWindow[0]) * rasterPerScreenX(),
+                    (screenWindow[3] - sy) * rasterPerScreenY(), p.z);
+    }
+    float rasterPerScreenX() const { return xres / (screenWindow[1] - screenWindow[0]); }
+    float rasterPerScreenY() const { return yres / (screenWindow[3] - screenWindow[2]); }
+    // Raster-space radius of the circle of confusion per unit lens offset at depth z:
+    // R * (1/focaldistance - 1/z), the paper's C/2 scaled to raster units.
+    float cocRadiusX(float z) const {
+        return lensRadius * (1 / focalDistance - 1 / z) * screenScale * rasterPerScreenX();
+    }
+    float cocRadiusY(float z) const {
+        return lensRadius * (1 / focalDistance - 1 / z) * screenScale * rasterPerScreenY();
+    }
+};
+
+}  // namespace penumbra

@@ -1,0 +1,76 @@
+// Per-frame options: camera, image, sampling and limits. A plain value passed by const reference.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "renderer/scene/transform.h"
+#include "renderer/util/diagnostics.h"
+
+namespace penumbra {
+
+enum class ProjectionKind { Perspective, Orthographic };
+enum class DepthFilter { Min, Max, Average, Midpoint };
+
+struct Quantize {
+    float one = 255, min = 0, max = 255, dither = 0.5f;
+    bool isFloat() const { return one == 0; }
+};
+
+struct DisplaySpec {
+    std::string name, type, mode;
+    bool quantizeSet = false;
+    Quantize quantize;
+    SourceLocation where;
+};
+
+struct PixelFilterSpec {
+    std::string name = "gaussian";
+    float xwidth = 2, ywidth = 2;
+};
+
+struct Options {
+    // Image
+    int xres = 640, yres = 480;
+    float pixelAspect = 1;
+    float frameAspect = 0;  // 0: from the format
+    bool screenWindowSet = false;
+    float screenWindow[4] = {-1, 1, -1, 1};  // left right bottom top
+    float cropWindow[4] = {0, 1, 0, 1};      // xmin xmax ymin ymax
+    // Camera
+    ProjectionKind projection = ProjectionKind::Orthographic;
+    float fov = 90;
+    float nearClip = 1e-10f, farClip = 1e30f;
+    float shutterOpen = 0, shutterClose = 0;
+    float fstop = 1e30f, focalLength = 0, focalDistance = 0;  // DepthOfField
+    TransformKeys cameraFromWorld;
+    // Sampling and film
+    int pixelSamplesX = 2, pixelSamplesY = 2;
+    PixelFilterSpec filter;
+    float gain = 1, gamma = 1;
+    Quantize colorQuantize;
+    Quantize depthQuantize{0, 0, 0, 0};
+    std::map<std::string, Quantize> aovQuantize;
+    std::vector<DisplaySpec> displays;
+    bool jitter = true;
+    DepthFilter depthFilter = DepthFilter::Min;
+    std::string sampler = "stratified";
+    // Limits
+    int bucketX = 16, bucketY = 16;
+    int gridSize = 256;
+    int eyeSplits = 48;
+    float motionFactor = 0, focusFactor = 0;
+    std::map<std::string, std::vector<std::string>> searchPaths;
+
+    float aspect() const { return frameAspect > 0 ? frameAspect : xres * pixelAspect / yres; }
+    // ScreenWindow as given, or RI's default from the frame aspect ratio.
+    void effectiveScreenWindow(float w[4]) const;
+    bool depthOfField() const {
+        return projection == ProjectionKind::Perspective && fstop < 1e29f && focalLength > 0 &&
+               focalDistance > 0;
+    }
+    bool motionBlur() const { return shutterClose > shutterOpen; }
+};
+
+}  // namespace penumbra

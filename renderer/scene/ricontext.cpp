@@ -1,0 +1,354 @@
+#include "renderer/scene/ricontext.h"
+
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "renderer/rib/args.h"
+#include "renderer/scene/camera.h"
+#include "shading/surface.h"
+
+namespace penumbra {
+
+// Sets the primitive's combined motion keys from its transform keys and deformation keys.
+static void placePrimitive(Primitive &prim, TransformKeys cameraFromObject) {
+    if (cameraFromObject.matrices.size() > 1 && !cameraFromObject.isMoving())
+        cameraFromObject = TransformKeys::fromKeys({0.0f}, {cameraFromObject.matrices[0]});
+    bool staticTransform = cameraFromObject.matrices.size() == 1;
+    if (staticTransform && prim.shapeTimes.size() == 1) prim.times = {0.0f};
+    else if (staticTransform) prim.times = prim.shapeTimes;
+    else if (prim.shapeTimes.size() == 1) prim.times = cameraFromObject.times;
+    else prim.times = mergeTimes(cameraFromObject.times, prim.shapeTimes);
+    prim.cameraFromObject.clear();
+    for (float t : prim.times) prim.cameraFromObject.push_back(cameraFromObject.at(t));
+    // Normals flip when the orientation disagrees with the handedness of object space.
+    prim.flipNormals =
+        prim.attributes->orientationInside != (glm::determinant(prim.cameraFromObject[0]) < 0);
+}
+
+RiContext::RiContext(Diagnostics &diagnostics, JobCallback onJob)
+    : diagnostics_(diagnostics), onJob_(std::move(onJob)),
+      parser_([this](const Request &r) { handle(r); }),
+      attributes_(std::make_shared<Attributes>()) {
+    attributes_->surface = makeSurfaceShader("defaultsurface", ParamList{});
+}
+
+void RiContext::parseFile(const std::string &path) { parser_.parseFile(path); }
+void RiContext::parseText(std::string_view text, const std::string &name) {
+    parser_.parseText(text, name);
+}
+
+void RiContext::finish(const SourceLocation &where) {
+    if (!blocks_.empty())
+        throw RibError(blockStarts_.back(), "block opened here is never closed (end of input at " +
+                                                where.str() + ")");
+}
+
+Attributes &RiContext::mutableAttributes() {
+    // Copy on write: primitives keep the snapshot they were made with.
+    if (attributes_.use_count() > 1) attributes_ = std::make_shared<Attributes>(*attributes_);
+    return *attributes_;
+}
+
+void RiContext::pushBlock(Block b, const SourceLocation &where) {
+    blocks_.push_back(b);
+    blockStarts_.push_back(where);
+    if (blocks_.size() > 10000) throw RibError(where, "blocks nested too deeply");
+}
+
+void RiContext::popBlock(Block b, const Request &req) {
+    if (blocks_.empty() || blocks_.back() != b)
+        throw RibError(req.where, req.name + " does not close the innermost open block");
+    blocks_.pop_back();
+    blockStarts_.pop_back();
+}
+
+std::vector<std::string> RiContext::searchPath(const std::string &kind) const {
+    auto it = options_.searchPaths.find(kind);
+    return it == options_.searchPaths.end() ? std::vector<std::string>{} : it->second;
+}
+
+Mat4 RiContext::currentCameraFromObject() const {
+    Mat4 m = transform_.matrices[0];
+    return inWorld_ ? options_.cameraFromWorld.matrices[0] * m : m;
+}
+
+void RiContext::handle(const Request &req) {
+    const std::string &n = req.name;
+    if (handleOptions(req) || handleAttributes(req) || handleTransforms(req) ||
+        handleGeometry(req) || handleTextures(req))
+        return;
+
+    if (n == "version") return;
+    if (n == "Declare") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i), decl = stringArg(req, &i);
+        std::string inlineName;
+        auto d = parseDeclaration(decl, &inlineName);
+        if (!d) throw RibError(req.where, "Declare: malformed declaration \"" + decl + "\"");
+        declarations_.declare(name, *d);
+        return;
+    }
+    if (n == "FrameBegin") {
+        size_t i = 0;
+        if (!req.args.empty()) frame_ = int(numberArgs(req, &i, 1)[0]);
+        pushBlock(Block::Frame, req.where);
+        optionStack_.push_back(options_);
+        attributeStack_.push_back(attributes_);
+        transformStack_.push_back(transform_);
+        return;
+    }
+    if (n == "FrameEnd") {
+        popBlock(Block::Frame, req);
+        cameraLights_.clear();
+        lightHandles_.clear();
+        options_ = optionStack_.back();
+        optionStack_.pop_back();
+        attributes_ = attributeStack_.back();
+        attributeStack_.pop_back();
+        transform_ = transformStack_.back();
+        transformStack_.pop_back();
+        return;
+    }
+    if (n == "WorldBegin") return worldBegin(req);
+    if (n == "WorldEnd") return worldEnd(req);
+    if (n == "AttributeBegin" || n == "TransformBegin") {
+        bool attr = n == "AttributeBegin";
+        pushBlock(attr ? Block::Attribute : Block::Transform, req.where);
+        attributeStack_.push_back(attributes_);
+        transformStack_.push_back(transform_);
+        return;
+    }
+    if (n == "AttributeEnd" || n == "TransformEnd") {
+        bool attr = n == "AttributeEnd";
+        popBlock(attr ? Block::Attribute : Block::Transform, req);
+        if (attr) attributes_ = attributeStack_.back();
+        attributeStack_.pop_back();
+        transform_ = transformStack_.back();
+        transformStack_.pop_back();
+        return;
+    }
+    if (n == "SolidBegin") {
+        diagnostics_.warningOnce("SolidBegin", req.where,
+                                 "SolidBegin (CSG) is not supported: its primitives render as "
+                                 "ordinary surfaces");
+        pushBlock(Block::Solid, req.where);
+        return;
+    }
+    if (n == "SolidEnd") return popBlock(Block::Solid, req);
+    if (n == "MotionBegin") {
+        if (motion_.active) throw RibError(req.where, "MotionBegin inside a motion block");
+        size_t i = 0;
+        std::vector<float> times = arrayArg(req, &i);
+        if (times.empty()) throw RibError(req.where, "MotionBegin needs at least one time");
+        for (size_t k = 1; k < times.size(); ++k)
+            if (!(times[k] > times[k - 1]))
+                throw RibError(req.where, "MotionBegin times must increase");
+        motion_ = MotionState{};
+        motion_.times = times;
+        motion_.active = true;
+        motion_.where = req.where;
+        pushBlock(Block::Motion, req.where);
+        return;
+    }
+    if (n == "MotionEnd") {
+        popBlock(Block::Motion, req);
+        MotionState m = std::move(motion_);
+        motion_ = MotionState{};
+        size_t count = m.transforms.size() + m.shapes.size();
+        if (count != m.times.size())
+            throw RibError(m.where, "motion block has " + std::to_string(count) +
+                                        " requests for " + std::to_string(m.times.size()) +
+                                        " times");
+        if (!m.transforms.empty()) {
+            TransformKeys keys = TransformKeys::fromKeys(m.times, m.transforms);
+            transform_ = m.transformKind == "Transform" ? keys : transform_.then(keys);
+        } else {
+            size_t pieces = m.shapes[0].size();
+            for (const ShapeList &s : m.shapes)
+                if (s.size() != pieces)
+                    throw RibError(m.where, "motion block: the keys of " + m.primitiveName +
+                                                " differ in topology");
+            for (size_t p = 0; p < pieces; ++p) {
+                std::vector<std::shared_ptr<const Shape>> keys;
+                for (const ShapeList &s : m.shapes) keys.push_back(s[p]);
+                emitPrimitive(std::move(keys), m.times, m.where);
+            }
+        }
+        return;
+    }
+    if (n == "ObjectBegin") {
+        size_t i = 0;
+        std::string handle = handleArg(req, &i);
+        if (defining_) throw RibError(req.where, "ObjectBegin inside an object definition");
+        pushBlock(Block::Object, req.where);
+        attributeStack_.push_back(attributes_);
+        transformStack_.push_back(transform_);
+        currentObject_ = handle;
+        objects_[handle].clear();
+        defining_ = &objects_[handle];
+        objectBase_ = attributes_;
+        objectTransform_ = transform_;
+        return;
+    }
+    if (n == "ObjectEnd") {
+        popBlock(Block::Object, req);
+        defining_ = nullptr;
+        attributes_ = attributeStack_.back();
+        attributeStack_.pop_back();
+        transform_ = transformStack_.back();
+        transformStack_.pop_back();
+        return;
+    }
+    if (n == "ObjectInstance") {
+        size_t i = 0;
+        std::string handle = handleArg(req, &i);
+        auto it = objects_.find(handle);
+        if (it == objects_.end())
+            throw RibError(req.where, "ObjectInstance: no object \"" + handle + "\"");
+        for (const Prototype &proto : it->second) {
+            Primitive prim = proto.primitive;
+            // Attributes set inside the definition win; the rest come from the instance.
+            Attributes a = *attributes_;
+            const Attributes &b = *proto.base, &d = *proto.defined;
+            if (d.color != b.color) a.color = d.color;
+            if (d.opacity != b.opacity) a.opacity = d.opacity;
+            if (d.surface != b.surface) a.surface = d.surface, a.surfaceName = d.surfaceName;
+            if (d.shadingRate != b.shadingRate) a.shadingRate = d.shadingRate;
+            if (d.sides != b.sides) a.sides = d.sides;
+            if (d.orientationInside != b.orientationInside) a.orientationInside = d.orientationInside;
+            if (d.matte != b.matte) a.matte = d.matte;
+            if (d.smoothShading != b.smoothShading) a.smoothShading = d.smoothShading;
+            prim.attributes = std::make_shared<Attributes>(a);
+            placePrimitive(prim, options_.cameraFromWorld.then(transform_.then(proto.objectFromPrototype)));
+            prim.where = req.where;
+            addPrimitive(std::move(prim));
+        }
+        return;
+    }
+    if (n == "ReadArchive") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        parser_.readArchive(name, req.where, searchPath("archive"));
+        return;
+    }
+    static const std::set<std::string> unsupported = {
+        "Curves",   "Points",      "Blobby",     "Procedural", "Geometry",    "NuPatch",
+        "TrimCurve", "Atmosphere", "Interior",   "Exterior",   "Imager",      "Deformation",
+        "MakeBump", "ArchiveRecord", "ClippingPlane", "PixelVariance", "RelativeDetail",
+        "DisplayChannel", "Resource", "ResourceBegin", "ResourceEnd", "IfBegin", "IfEnd",
+        "ElseIf", "Else", "ArchiveBegin", "ArchiveEnd", "Camera", "System", "Shader",
+        "ShaderLayer", "ConnectShaderLayers", "EditBegin", "EditEnd", "VolumePixelSamples",
+        "Volume", "ProcDelayedReadArchive", "HierarchicalSubdivisionMesh", "CoordSysTransform_"};
+    if (unsupported.count(n)) {
+        diagnostics_.warningOnce("request:" + n, req.where,
+                                 n + " is not supported; the request is ignored");
+        if (motion_.active && (n == "Curves" || n == "Points" || n == "Blobby" || n == "NuPatch")) {
+            // Keep the motion block's count right: the key is there, just empty.
+            motion_.shapes.push_back({});
+            motion_.primitiveName = n;
+        }
+        return;
+    }
+    throw RibError(req.where, "unknown request \"" + n + "\"");
+}
+
+void RiContext::worldBegin(const Request &req) {
+    if (inWorld_) throw RibError(req.where, "WorldBegin inside a world block");
+    pushBlock(Block::World, req.where);
+    options_.cameraFromWorld = transform_;
+    inWorld_ = true;
+    optionStack_.push_back(options_);
+    attributeStack_.push_back(attributes_);
+    transformStack_.push_back(transform_);
+    transform_ = TransformKeys{};
+    coordinateSystems_.clear();
+    coordinateSystems_["world"] = TransformKeys{};
+    scene_.primitives.clear();
+    scene_.frame = frame_;
+    // Lights declared before WorldBegin keep their handles and indices.
+    scene_.lights = cameraLights_;
+    Attributes &a = mutableAttributes();
+    a.lightsOn.resize(scene_.lights.size());
+}
+
+void RiContext::worldEnd(const Request &req) {
+    popBlock(Block::World, req);
+    scene_.options = options_;
+    inWorld_ = false;
+    // The frame renders with the options of WorldBegin; options set inside are ignored.
+    scene_.options = optionStack_.back();
+    if (onJob_) onJob_(Job{std::make_shared<const Scene>(std::move(scene_)), {}});
+    ++framesRendered_;
+    scene_.primitives.clear();
+    scene_.lights.clear();
+    options_ = optionStack_.back();
+    optionStack_.pop_back();
+    attributes_ = attributeStack_.back();
+    attributeStack_.pop_back();
+    transform_ = transformStack_.back();
+    transformStack_.pop_back();
+    ++frame_;
+}
+
+void RiContext::addPrimitive(Primitive prim) {
+    prim.id = nextPrimitiveId_++;
+    scene_.primitives.push_back(std::move(prim));
+}
+
+void RiContext::emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes,
+                              std::vector<float> shapeTimes, const SourceLocation &where) {
+    // Identical deformation keys are no deformation.
+    bool same = true;
+    for (size_t k = 1; k < shapes.size(); ++k) same = same && shapes[k] == shapes[0];
+    if (same && shapes.size() > 1) {
+        shapes.resize(1);
+        shapeTimes = {0.0f};
+    }
+    Primitive prim;
+    prim.attributes = attributes_;
+    prim.shapes = std::move(shapes);
+    prim.shapeTimes = std::move(shapeTimes);
+    prim.where = where;
+    if (defining_) {
+        Prototype proto;
+        proto.primitive = std::move(prim);
+        // Inside the definition, relative to the transform at ObjectBegin.
+        proto.objectFromPrototype = TransformKeys::fromKeys(
+            transform_.times, {});
+        for (const Mat4 &m : transform_.matrices)
+            proto.objectFromPrototype.matrices.push_back(glm::inverse(objectTransform_.matrices[0]) * m);
+        proto.base = objectBase_;
+        proto.defined = attributes_;
+        defining_->push_back(std::move(proto));
+        return;
+    }
+    if (!inWorld_) throw RibError(where, "geometry outside WorldBegin/WorldEnd");
+    placePrimitive(prim, options_.cameraFromWorld.then(transform_));
+    addPrimitive(std::move(prim));
+}
+
+void RiContext::addShapes(const Request &req, ShapeList shapes) {
+    if (motion_.active) {
+        if (!motion_.transforms.empty())
+            throw RibError(req.where, "motion block mixes transforms and geometry");
+        if (!motion_.shapes.empty() && motion_.primitiveName != req.name)
+            throw RibError(req.where, "motion block mixes " + motion_.primitiveName + " and " + req.name);
+        motion_.primitiveName = req.name;
+        motion_.shapes.push_back(std::move(shapes));
+        return;
+    }
+    if (!detailVisible(req)) return;
+    for (auto &s : shapes) emitPrimitive({s}, {0.0f}, req.where);
+}
+
+bool RiContext::detailVisible(const Request &) {
+    const Attributes &a = *attributes_;
+    if (a.detailArea < 0 || !a.hasDetailRange) return true;
+    // Without transitions blending: the representation whose range holds the detail.
+    return a.detailArea >= a.detailRange[0] && a.detailArea < a.detailRange[3];
+}
+
+}  // namespace penumbra

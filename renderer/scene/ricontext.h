@@ -1,0 +1,108 @@
+// The RenderMan interface state: options, attribute and transform stacks, motion blocks and
+// object definitions. Requests go in; a Scene comes out at every WorldEnd.
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "renderer/geometry/builders.h"
+#include "renderer/rib/parser.h"
+#include "renderer/scene/declarations.h"
+#include "renderer/scene/scene.h"
+#include "renderer/util/diagnostics.h"
+
+namespace penumbra {
+
+// What the input asks to be done, in order: render a frame, or make a texture from an image.
+// Jobs run only after the whole input has parsed, so bad input leaves no image behind.
+struct Job {
+    std::shared_ptr<const Scene> scene;  // a frame to render, or
+    std::function<void()> make;          // a MakeTexture-style conversion
+};
+
+class RiContext {
+public:
+    using JobCallback = std::function<void(Job)>;
+    RiContext(Diagnostics &diagnostics, JobCallback onJob);
+
+    void parseFile(const std::string &path);
+    void parseText(std::string_view text, const std::string &name);
+    void handle(const Request &req);
+    // Checks that every block is closed; call at the end of the input.
+    void finish(const SourceLocation &where);
+    int framesRendered() const { return framesRendered_; }
+
+private:
+    enum class Block { Frame, World, Attribute, Transform, Object, Motion, Solid };
+    struct Prototype {
+        Primitive primitive;
+        TransformKeys objectFromPrototype;
+        std::shared_ptr<const Attributes> base, defined;
+    };
+    struct MotionState {
+        std::vector<float> times;
+        std::vector<Mat4> transforms;
+        std::string transformKind;
+        std::vector<ShapeList> shapes;
+        std::string primitiveName;
+        SourceLocation where;
+        bool active = false;
+    };
+
+    // Handlers by topic (ricontext.cpp, ricontext_options.cpp, ricontext_geometry.cpp).
+    bool handleOptions(const Request &req);
+    bool handleAttributes(const Request &req);
+    bool handleTransforms(const Request &req);
+    bool handleGeometry(const Request &req);
+    bool handleTextures(const Request &req);
+
+    Attributes &mutableAttributes();
+    void pushBlock(Block b, const SourceLocation &where);
+    void popBlock(Block b, const Request &req);
+    void applyTransform(const Request &req, const Mat4 &m, bool replace);
+    void addShapes(const Request &req, ShapeList shapes);
+    void emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes, std::vector<float> shapeTimes,
+                       const SourceLocation &where);
+    void addPrimitive(Primitive prim);
+    void worldBegin(const Request &req);
+    void worldEnd(const Request &req);
+    bool detailVisible(const Request &req);
+    std::vector<std::string> searchPath(const std::string &kind) const;
+    Mat4 currentCameraFromObject() const;
+
+    Diagnostics &diagnostics_;
+    JobCallback onJob_;
+    RibParser parser_;
+    Declarations declarations_;
+
+    Options options_;
+    std::vector<Options> optionStack_;
+    std::shared_ptr<Attributes> attributes_;
+    std::vector<std::shared_ptr<Attributes>> attributeStack_;
+    TransformKeys transform_;  // before WorldBegin: camera from current; after: world from object
+    std::vector<TransformKeys> transformStack_;
+    std::vector<Block> blocks_;
+    std::vector<SourceLocation> blockStarts_;
+    bool inWorld_ = false;
+    int frame_ = 0;
+    int framesRendered_ = 0;
+    std::map<std::string, TransformKeys> coordinateSystems_;  // named, in world space
+
+    Scene scene_;
+    std::map<std::string, int> lightHandles_;
+    std::vector<LightInstance> cameraLights_;  // declared before WorldBegin
+    MotionState motion_;
+    std::map<std::string, std::vector<Prototype>> objects_;
+    std::string currentObject_;
+    std::vector<Prototype> *defining_ = nullptr;
+    std::shared_ptr<const Attributes> objectBase_;
+    TransformKeys objectTransform_;
+    std::optional<Bounds3f> detailBound_;
+    int nextPrimitiveId_ = 0;
+};
+
+}  // namespace penumbra

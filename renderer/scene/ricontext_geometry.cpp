@@ -1,0 +1,197 @@
+// Geometry and texture-making requests of the RI context.
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "renderer/rib/args.h"
+#include "renderer/scene/ricontext.h"
+
+namespace penumbra {
+
+namespace {
+
+size_t pointCount(const ParamList &p, const Request &req) {
+    if (const Param *P = p.find("P")) return P->floats.size() / 3;
+    if (const Param *Pw = p.find("Pw")) return Pw->floats.size() / 4;
+    throw RibError(req.where, req.name + " has no \"P\"");
+}
+
+std::vector<int> checkCounts(const Request &req, std::vector<int> counts, int minimum,
+                             const char *what) {
+    for (int c : counts)
+        if (c < minimum)
+            throw RibError(req.where, req.name + ": " + what + " must be at least " +
+                                          std::to_string(minimum) + ", got " + std::to_string(c));
+    return counts;
+}
+
+size_t sum(const std::vector<int> &v) {
+    size_t s = 0;
+    for (int x : v) s += size_t(x);
+    return s;
+}
+
+}  // namespace
+
+bool RiContext::handleGeometry(const Request &req) {
+    const std::string &n = req.name;
+    static const std::map<std::string, std::pair<QuadricKind, int>> quadrics = {
+        {"Sphere", {QuadricKind::Sphere, 4}},       {"Cylinder", {QuadricKind::Cylinder, 4}},
+        {"Cone", {QuadricKind::Cone, 3}},           {"Disk", {QuadricKind::Disk, 3}},
+        {"Paraboloid", {QuadricKind::Paraboloid, 4}}, {"Hyperboloid", {QuadricKind::Hyperboloid, 7}},
+        {"Torus", {QuadricKind::Torus, 5}}};
+    if (auto q = quadrics.find(n); q != quadrics.end()) {
+        size_t i = 0;
+        auto args = numberArgs(req, &i, size_t(q->second.second));
+        ParamList p = parseParamList(req, i, declarations_);
+        addShapes(req, buildQuadric(q->second.first, args, p, req.where, diagnostics_));
+        return true;
+    }
+    if (n == "Patch") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        addShapes(req, buildPatch(type, p, *attributes_, req.where, diagnostics_));
+        return true;
+    }
+    if (n == "PatchMesh") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        int nu = int(numberArgs(req, &i, 1)[0]);
+        std::string uwrap = stringArg(req, &i);
+        int nv = int(numberArgs(req, &i, 1)[0]);
+        std::string vwrap = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        addShapes(req, buildPatchMesh(type, nu, uwrap, nv, vwrap, p, *attributes_, req.where,
+                                      diagnostics_));
+        return true;
+    }
+    if (n == "Polygon") {
+        ParamList p = parseParamList(req, 0, declarations_);
+        size_t count = pointCount(p, req);
+        if (count < 3) throw RibError(req.where, "Polygon needs at least 3 points");
+        std::vector<int> loop(count);
+        for (size_t k = 0; k < count; ++k) loop[k] = int(k);
+        addShapes(req, buildPolygons({{loop}}, p, req.where, diagnostics_));
+        return true;
+    }
+    if (n == "GeneralPolygon") {
+        size_t i = 0;
+        auto nverts = checkCounts(req, intArrayArg(req, &i), 3, "vertices per loop");
+        ParamList p = parseParamList(req, i, declarations_);
+        if (nverts.empty()) throw RibError(req.where, "GeneralPolygon has no loops");
+        if (pointCount(p, req) != sum(nverts))
+            throw RibError(req.where, "GeneralPolygon: \"P\" has " + std::to_string(pointCount(p, req)) +
+                                          " points, the loops " + std::to_string(sum(nverts)));
+        std::vector<std::vector<int>> loops;
+        int next = 0;
+        for (int c : nverts) {
+            std::vector<int> loop;
+            for (int k = 0; k < c; ++k) loop.push_back(next++);
+            loops.push_back(loop);
+        }
+        addShapes(req, buildPolygons({loops}, p, req.where, diagnostics_));
+        return true;
+    }
+    if (n == "PointsPolygons" || n == "PointsGeneralPolygons") {
+        size_t i = 0;
+        bool general = n == "PointsGeneralPolygons";
+        std::vector<int> nloops;
+        if (general) nloops = checkCounts(req, intArrayArg(req, &i), 1, "loops per polygon");
+        auto nverts = checkCounts(req, intArrayArg(req, &i), 3, "vertices per loop");
+        auto verts = intArrayArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        if (!general) nloops.assign(nverts.size(), 1);
+        if (sum(nloops) != nverts.size())
+            throw RibError(req.where, n + ": " + std::to_string(sum(nloops)) + " loops declared, " +
+                                          std::to_string(nverts.size()) + " vertex counts given");
+        if (sum(nverts) != verts.size())
+            throw RibError(req.where, n + ": vertex counts add up to " + std::to_string(sum(nverts)) +
+                                          ", but " + std::to_string(verts.size()) + " indices are given");
+        std::vector<std::vector<std::vector<int>>> polys;
+        size_t loopIndex = 0, vi = 0;
+        for (int nl : nloops) {
+            std::vector<std::vector<int>> loops;
+            for (int l = 0; l < nl; ++l) {
+                std::vector<int> loop(verts.begin() + vi, verts.begin() + vi + nverts[loopIndex]);
+                vi += size_t(nverts[loopIndex++]);
+                loops.push_back(loop);
+            }
+            polys.push_back(loops);
+        }
+        addShapes(req, buildPolygons(polys, p, req.where, diagnostics_));
+        return true;
+    }
+    if (n == "SubdivisionMesh") {
+        diagnostics_.warningOnce("SubdivisionMesh", req.where,
+                                 "SubdivisionMesh is not supported yet; ignored");
+        if (motion_.active) {
+            motion_.shapes.push_back({});
+            motion_.primitiveName = n;
+        }
+        return true;
+    }
+    return false;
+}
+
+bool RiContext::handleTextures(const Request &req) {
+    const std::string &n = req.name;
+    // The conversion runs as a job, after the frames before it have written their images.
+    auto make = [&](OIIO::ImageBufAlgo::MakeTextureMode mode, const std::string &in,
+                    const std::string &out, const std::string &swrap, const std::string &twrap) {
+        std::vector<std::string> dirs = searchPath("texture");
+        Diagnostics *diagnostics = &diagnostics_;
+        SourceLocation where = req.where;
+        std::string request = n;
+        auto job = [=] {
+            OIIO::ImageSpec config;
+            config.tile_width = config.tile_height = 64;
+            // Whatever the name (.tex, .shad, .env), the texture is a tiled, mipmapped TIFF.
+            config.attribute("maketx:fileformatname", "tiff");
+            if (!swrap.empty()) config.attribute("wrapmodes", swrap + "," + twrap);
+            std::string src = in;
+            std::error_code ec;
+            if (!std::filesystem::exists(src, ec))
+                for (const std::string &dir : dirs)
+                    if (std::filesystem::exists(std::filesystem::path(dir) / in, ec))
+                        src = (std::filesystem::path(dir) / in).string();
+            std::stringstream log;
+            if (!OIIO::ImageBufAlgo::make_texture(mode, src, out, config, &log))
+                diagnostics->warning(where, request + ": cannot make \"" + out + "\" from \"" + in +
+                                                "\": " + OIIO::geterror());
+        };
+        if (onJob_) onJob_(Job{nullptr, job});
+    };
+    if (n == "MakeTexture") {
+        size_t i = 0;
+        std::string in = stringArg(req, &i), out = stringArg(req, &i);
+        std::string swrap = stringArg(req, &i), twrap = stringArg(req, &i);
+        stringArg(req, &i);  // filter: OIIO's own resampling filter is used
+        numberArgs(req, &i, 2);
+        parseParamList(req, i, declarations_);
+        make(OIIO::ImageBufAlgo::MakeTxTexture, in, out, swrap, twrap);
+        return true;
+    }
+    if (n == "MakeLatLongEnvironment") {
+        size_t i = 0;
+        std::string in = stringArg(req, &i), out = stringArg(req, &i);
+        make(OIIO::ImageBufAlgo::MakeTxEnvLatl, in, out, "periodic", "clamp");
+        return true;
+    }
+    if (n == "MakeShadow") {
+        size_t i = 0;
+        std::string in = stringArg(req, &i), out = stringArg(req, &i);
+        parseParamList(req, i, declarations_);
+        make(OIIO::ImageBufAlgo::MakeTxShadow, in, out, "", "");
+        return true;
+    }
+    if (n == "MakeCubeFaceEnvironment") {
+        diagnostics_.warningOnce(n, req.where, n + " is not supported yet; ignored");
+        return true;
+    }
+    return false;
+}
+
+}  // namespace penumbra

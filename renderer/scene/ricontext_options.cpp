@@ -1,0 +1,507 @@
+// Options, attributes and transforms of the RI context.
+#include <cmath>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "renderer/film/filter.h"
+#include "renderer/film/output.h"
+#include "renderer/rib/args.h"
+#include "renderer/scene/camera.h"
+#include "renderer/scene/ricontext.h"
+#include "shading/surface.h"
+
+namespace penumbra {
+
+namespace {
+
+std::vector<std::string> splitPath(const std::string &path, const std::vector<std::string> &old) {
+    std::vector<std::string> out;
+    std::stringstream in(path);
+    for (std::string item; std::getline(in, item, ':');) {
+        if (item == "&") out.insert(out.end(), old.begin(), old.end());
+        else if (!item.empty() && item != "@") out.push_back(item);
+    }
+    return out;
+}
+
+}  // namespace
+
+bool RiContext::handleOptions(const Request &req) {
+    const std::string &n = req.name;
+    Options &o = options_;
+    auto notInWorld = [&] {
+        if (inWorld_)
+            diagnostics_.warningOnce("worldoption:" + n, req.where,
+                                     n + " inside WorldBegin/WorldEnd has no effect on this frame");
+    };
+    if (n == "Format") {
+        notInWorld();
+        auto v = numberArgs(req, 3);
+        if (v[0] < 1 || v[1] < 1 || v[0] > 32768 || v[1] > 32768 || v[0] != std::floor(v[0]) ||
+            v[1] != std::floor(v[1]))
+            throw RibError(req.where, "Format: resolution must be whole numbers in 1..32768");
+        o.xres = int(v[0]), o.yres = int(v[1]);
+        o.pixelAspect = v[2] > 0 ? v[2] : 1;
+        return true;
+    }
+    if (n == "FrameAspectRatio") {
+        auto v = numberArgs(req, 1);
+        if (!(v[0] > 0)) throw RibError(req.where, "FrameAspectRatio must be positive");
+        o.frameAspect = v[0];
+        return true;
+    }
+    if (n == "ScreenWindow") {
+        auto v = numberArgs(req, 4);
+        if (v[0] == v[1] || v[2] == v[3]) throw RibError(req.where, "ScreenWindow is empty");
+        for (int i = 0; i < 4; ++i) o.screenWindow[i] = v[i];
+        o.screenWindowSet = true;
+        return true;
+    }
+    if (n == "CropWindow") {
+        auto v = numberArgs(req, 4);
+        for (float f : v)
+            if (f < 0 || f > 1) throw RibError(req.where, "CropWindow values must lie in [0, 1]");
+        if (v[0] >= v[1] || v[2] >= v[3]) throw RibError(req.where, "CropWindow is empty");
+        for (int i = 0; i < 4; ++i) o.cropWindow[i] = v[i];
+        return true;
+    }
+    if (n == "Projection") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        if (type == "perspective") {
+            o.projection = ProjectionKind::Perspective;
+            o.fov = p.getFloat("fov", 90);
+            if (!(o.fov > 0 && o.fov < 180))
+                throw RibError(req.where, "Projection: fov must lie in (0, 180)");
+        } else if (type == "orthographic") {
+            o.projection = ProjectionKind::Orthographic;
+        } else {
+            throw RibError(req.where, "Projection: unsupported type \"" + type + "\"");
+        }
+        // The projection starts camera space: what came before is discarded, as RI says.
+        transform_ = TransformKeys{};
+        return true;
+    }
+    if (n == "Clipping") {
+        auto v = numberArgs(req, 2);
+        if (!(v[0] > 0) || !(v[1] > v[0]))
+            throw RibError(req.where, "Clipping: need 0 < near < far");
+        o.nearClip = v[0], o.farClip = v[1];
+        return true;
+    }
+    if (n == "Shutter") {
+        auto v = numberArgs(req, 2);
+        if (v[1] < v[0]) throw RibError(req.where, "Shutter: close before open");
+        o.shutterOpen = v[0], o.shutterClose = v[1];
+        return true;
+    }
+    if (n == "PixelSamples") {
+        auto v = numberArgs(req, 2);
+        if (v[0] < 1 || v[1] < 1 || v[0] > 64 || v[1] > 64)
+            throw RibError(req.where, "PixelSamples must lie in 1..64");
+        o.pixelSamplesX = int(v[0]), o.pixelSamplesY = int(v[1]);
+        return true;
+    }
+    if (n == "PixelFilter") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        auto w = numberArgs(req, &i, 2);
+        if (!(w[0] > 0) || !(w[1] > 0) || w[0] > 32 || w[1] > 32)
+            throw RibError(req.where, "PixelFilter widths must lie in (0, 32]");
+        if (!isKnownFilter(name)) {
+            diagnostics_.warningOnce("filter:" + name, req.where,
+                                     "unknown pixel filter \"" + name + "\"; using gaussian");
+            name = "gaussian";
+        }
+        o.filter = {name, w[0], w[1]};
+        return true;
+    }
+    if (n == "Exposure") {
+        auto v = numberArgs(req, 2);
+        if (!(v[1] > 0)) throw RibError(req.where, "Exposure: gamma must be positive");
+        o.gain = v[0], o.gamma = v[1];
+        return true;
+    }
+    if (n == "Quantize") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        auto v = numberArgs(req, &i, 4);
+        Quantize q{v[0], v[1], v[2], v[3]};
+        if (q.one < 0 || q.min > q.max) throw RibError(req.where, "Quantize: bad range");
+        if (type == "rgba") o.colorQuantize = q;
+        else if (type == "z") o.depthQuantize = q;
+        else o.aovQuantize[type] = q;
+        return true;
+    }
+    if (n == "Display") {
+        size_t i = 0;
+        DisplaySpec d;
+        d.name = stringArg(req, &i);
+        d.type = stringArg(req, &i);
+        d.mode = stringArg(req, &i);
+        d.where = req.where;
+        ParamList p = parseParamList(req, i, declarations_);
+        if (const Param *q = p.find("quantize"); q && q->floats.size() >= 4) {
+            d.quantizeSet = true;
+            d.quantize = {q->floats[0], q->floats[1], q->floats[2], q->floats[3]};
+            if (const Param *dd = p.find("dither"); dd && !dd->floats.empty())
+                d.quantize.dither = dd->floats[0];
+        }
+        bool add = !d.name.empty() && d.name[0] == '+';
+        if (add) d.name = d.name.substr(1);
+        if (!add) o.displays.clear();
+        if (!isFileDisplayType(d.type)) {
+            diagnostics_.warningOnce("display:" + d.type, req.where,
+                                     "display type \"" + d.type + "\" is not supported; skipped");
+            return true;
+        }
+        o.displays.push_back(d);
+        return true;
+    }
+    if (n == "Hider") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        if (type != "hidden")
+            diagnostics_.warningOnce("hider:" + type, req.where,
+                                     "hider \"" + type + "\" is not supported; using \"hidden\"");
+        o.jitter = p.getFloat("jitter", o.jitter ? 1 : 0) != 0;
+        std::string df = p.getString("depthfilter", "");
+        if (df == "min") o.depthFilter = DepthFilter::Min;
+        else if (df == "midpoint") o.depthFilter = DepthFilter::Midpoint;
+        else if (df == "max") o.depthFilter = DepthFilter::Max;
+        else if (df == "average") o.depthFilter = DepthFilter::Average;
+        else if (!df.empty())
+            throw RibError(req.where, "Hider: unknown depthfilter \"" + df + "\"");
+        o.sampler = p.getString("sampler", o.sampler);
+        return true;
+    }
+    if (n == "DepthOfField") {
+        if (req.args.empty()) {
+            o.fstop = 1e30f;
+            return true;
+        }
+        auto v = numberArgs(req, 3);
+        if (!(v[0] > 0) || !(v[1] > 0) || !(v[2] > 0))
+            throw RibError(req.where, "DepthOfField: fstop, focallength and focaldistance must be positive");
+        o.fstop = v[0], o.focalLength = v[1], o.focalDistance = v[2];
+        return true;
+    }
+    if (n == "Option") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        if (name == "limits") {
+            if (const Param *b = p.find("bucketsize"); b && b->floats.size() >= 2) {
+                if (b->floats[0] < 1 || b->floats[1] < 1 || b->floats[0] > 1024 || b->floats[1] > 1024)
+                    throw RibError(req.where, "Option \"limits\" \"bucketsize\" must lie in 1..1024");
+                o.bucketX = int(b->floats[0]), o.bucketY = int(b->floats[1]);
+            }
+            if (const Param *g = p.find("gridsize"); g && !g->floats.empty()) {
+                if (g->floats[0] < 1) throw RibError(req.where, "gridsize must be at least 1");
+                o.gridSize = int(g->floats[0]);
+            }
+            if (const Param *e = p.find("eyesplits"); e && !e->floats.empty())
+                o.eyeSplits = std::max(int(e->floats[0]), 0);
+        } else if (name == "searchpath") {
+            for (const Param &sp : p.params)
+                if (!sp.strings.empty()) o.searchPaths[sp.name] = splitPath(sp.strings[0], o.searchPaths[sp.name]);
+        } else {
+            diagnostics_.warningOnce("option:" + name, req.where,
+                                     "Option \"" + name + "\" is not supported; ignored");
+        }
+        return true;
+    }
+    return false;
+}
+
+bool RiContext::handleAttributes(const Request &req) {
+    const std::string &n = req.name;
+    if (n == "Color" || n == "Opacity") {
+        auto v = numberArgs(req, 3);
+        (n == "Color" ? mutableAttributes().color : mutableAttributes().opacity) = Color(v[0], v[1], v[2]);
+        return true;
+    }
+    if (n == "ShadingRate") {
+        auto v = numberArgs(req, 1);
+        if (!(v[0] > 0)) throw RibError(req.where, "ShadingRate must be positive");
+        mutableAttributes().shadingRate = v[0];
+        return true;
+    }
+    if (n == "ShadingInterpolation") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        if (type != "constant" && type != "smooth")
+            throw RibError(req.where, "ShadingInterpolation: \"constant\" or \"smooth\"");
+        mutableAttributes().smoothShading = type == "smooth";
+        return true;
+    }
+    if (n == "Matte") {
+        mutableAttributes().matte = numberArgs(req, 1)[0] != 0;
+        return true;
+    }
+    if (n == "Sides") {
+        auto v = numberArgs(req, 1);
+        if (v[0] != 1 && v[0] != 2) throw RibError(req.where, "Sides must be 1 or 2");
+        mutableAttributes().sides = int(v[0]);
+        return true;
+    }
+    if (n == "Orientation") {
+        size_t i = 0;
+        std::string o = stringArg(req, &i);
+        if (o == "outside" || o == "lh") mutableAttributes().orientationInside = false;
+        else if (o == "inside" || o == "rh") mutableAttributes().orientationInside = true;
+        else throw RibError(req.where, "Orientation: unknown \"" + o + "\"");
+        return true;
+    }
+    if (n == "ReverseOrientation") {
+        mutableAttributes().orientationInside = !attributes_->orientationInside;
+        return true;
+    }
+    if (n == "Surface") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        auto shader = makeSurfaceShader(name, p);
+        if (!shader) {
+            diagnostics_.warningOnce("surface:" + name, req.where,
+                                     "surface shader \"" + name +
+                                         "\" is not built in; using defaultsurface");
+            shader = makeSurfaceShader("defaultsurface", ParamList{});
+        }
+        Attributes &a = mutableAttributes();
+        a.surface = shader;
+        a.surfaceName = name;
+        return true;
+    }
+    if (n == "Displacement") {
+        diagnostics_.warningOnce("Displacement", req.where,
+                                 "Displacement shaders are not supported yet; ignored");
+        return true;
+    }
+    if (n == "LightSource" || n == "AreaLightSource") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        std::string handle = handleArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        // Before WorldBegin a light lives in camera space; it joins the next world.
+        // Shadowed lights light without shadows until shadow maps arrive.
+        std::string base = name == "shadowspot" ? "spotlight"
+                           : name == "shadowdistant" ? "distantlight"
+                           : name == "shadowpoint"   ? "pointlight"
+                                                     : name;
+        if (base != name)
+            diagnostics_.warningOnce("shadowlight:" + name, req.where,
+                                     "light \"" + name + "\": shadow maps are not supported yet; "
+                                     "lighting as \"" + base + "\" without shadows");
+        std::shared_ptr<LightShader> shader;
+        if (n == "LightSource") shader = makeLightShader(base, p, currentCameraFromObject());
+        if (!shader)
+            diagnostics_.warningOnce("light:" + name, req.where,
+                                     (n == "AreaLightSource" ? "area light \"" : "light \"") + name +
+                                         "\" is not supported; it gives no light");
+        std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
+        int index = int(lights.size());
+        lights.push_back({shader, name});
+        lightHandles_[handle] = index;
+        Attributes &a = mutableAttributes();
+        if (int(a.lightsOn.size()) <= index) a.lightsOn.resize(index + 1, false);
+        a.lightsOn[index] = true;
+        return true;
+    }
+    if (n == "Illuminate") {
+        size_t i = 0;
+        std::string handle = handleArg(req, &i);
+        auto v = numberArgs(req, &i, 1);
+        auto it = lightHandles_.find(handle);
+        if (it == lightHandles_.end())
+            throw RibError(req.where, "Illuminate: no light \"" + handle + "\"");
+        Attributes &a = mutableAttributes();
+        if (int(a.lightsOn.size()) <= it->second) a.lightsOn.resize(it->second + 1, false);
+        a.lightsOn[it->second] = v[0] != 0;
+        return true;
+    }
+    if (n == "TextureCoordinates") {
+        auto v = numberArgs(req, 8);
+        std::copy(v.begin(), v.end(), mutableAttributes().textureCoordinates);
+        return true;
+    }
+    if (n == "Basis") {
+        size_t i = 0;
+        Basis b[2];
+        for (int k = 0; k < 2; ++k) {
+            if (i < req.args.size() && req.args[i].isString()) {
+                std::string name = stringArg(req, &i);
+                if (name == "bezier") b[k] = Basis::bezier();
+                else if (name == "b-spline" || name == "bspline") b[k] = Basis::bspline();
+                else if (name == "catmull-rom") b[k] = Basis::catmullRom();
+                else if (name == "hermite") b[k] = Basis::hermite();
+                else if (name == "power") b[k] = Basis::power();
+                else throw RibError(req.where, "Basis: unknown basis \"" + name + "\"");
+            } else {
+                auto m = numberArgs(req, &i, 16);
+                std::copy(m.begin(), m.end(), b[k].m);
+            }
+            auto step = numberArgs(req, &i, 1);
+            if (step[0] < 1) throw RibError(req.where, "Basis: step must be at least 1");
+            b[k].step = int(step[0]);
+        }
+        Attributes &a = mutableAttributes();
+        a.uBasis = b[0];
+        a.vBasis = b[1];
+        return true;
+    }
+    if (n == "GeometricApproximation") {
+        size_t i = 0;
+        std::string type = stringArg(req, &i);
+        auto v = numberArgs(req, &i, 1);
+        if (type == "motionfactor") mutableAttributes().motionFactor = v[0];
+        else if (type == "focusfactor") mutableAttributes().focusFactor = v[0];
+        else diagnostics_.warningOnce("geomapprox:" + type, req.where,
+                                      "GeometricApproximation \"" + type + "\" is not supported");
+        return true;
+    }
+    if (n == "Detail") {
+        auto v = numberArgs(req, 6);
+        Camera cam = Camera::fromOptions(options_);
+        Mat4 m = currentCameraFromObject();
+        Bounds2f r;
+        bool behind = false;
+        for (int c = 0; c < 8; ++c) {
+            Vec3 p = transformPoint(m, Vec3(v[(c & 1)], v[2 + ((c >> 1) & 1)], v[4 + ((c >> 2) & 1)]));
+            if (p.z <= 0) behind = true;
+            Vec3 q = cam.rasterFromCamera(p);
+            r.extend(Vec2(q.x, q.y));
+        }
+        mutableAttributes().detailArea =
+            behind ? 1e38f : (r.hi.x - r.lo.x) * (r.hi.y - r.lo.y);
+        return true;
+    }
+    if (n == "DetailRange") {
+        auto v = numberArgs(req, 4);
+        Attributes &a = mutableAttributes();
+        a.hasDetailRange = true;
+        std::copy(v.begin(), v.end(), a.detailRange);
+        return true;
+    }
+    if (n == "Attribute") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        ParamList p = parseParamList(req, i, declarations_);
+        if (name == "identifier") {
+            mutableAttributes().name = p.getString("name", attributes_->name);
+        } else if (name == "light") {
+            std::string s = p.getString("shadows", "");
+            if (!s.empty()) mutableAttributes().castsShadows = s == "on";
+        } else if (name != "displacementbound" && name != "render" && name != "visibility" &&
+                   name != "trace" && name != "cull" && name != "dice" && name != "shade") {
+            diagnostics_.warningOnce("attribute:" + name, req.where,
+                                     "Attribute \"" + name + "\" is not supported; ignored");
+        }
+        return true;
+    }
+    return false;
+}
+
+void RiContext::applyTransform(const Request &req, const Mat4 &m, bool replace) {
+    if (motion_.active) {
+        if (!motion_.shapes.empty())
+            throw RibError(req.where, "motion block mixes geometry and transforms");
+        if (!motion_.transforms.empty() && motion_.transformKind != req.name)
+            throw RibError(req.where, "motion block mixes " + motion_.transformKind + " and " + req.name);
+        motion_.transformKind = req.name;
+        motion_.transforms.push_back(m);
+        return;
+    }
+    transform_ = replace ? TransformKeys::fromKeys({0.0f}, {m}) : transform_.then(m);
+}
+
+bool RiContext::handleTransforms(const Request &req) {
+    const std::string &n = req.name;
+    if (n == "Identity") {
+        applyTransform(req, Mat4(1.0), true);
+        return true;
+    }
+    if (n == "Transform" || n == "ConcatTransform") {
+        auto v = numberArgs(req, 16);
+        Mat4 m;
+        for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = v[i];
+        applyTransform(req, m, n == "Transform");
+        return true;
+    }
+    if (n == "Translate") {
+        auto v = numberArgs(req, 3);
+        applyTransform(req, glm::translate(Mat4(1.0), glm::dvec3(v[0], v[1], v[2])), false);
+        return true;
+    }
+    if (n == "Scale") {
+        auto v = numberArgs(req, 3);
+        applyTransform(req, glm::scale(Mat4(1.0), glm::dvec3(v[0], v[1], v[2])), false);
+        return true;
+    }
+    if (n == "Rotate") {
+        auto v = numberArgs(req, 4);
+        glm::dvec3 axis(v[1], v[2], v[3]);
+        if (glm::length(axis) == 0) throw RibError(req.where, "Rotate: zero axis");
+        applyTransform(req, glm::rotate(Mat4(1.0), glm::radians(double(v[0])), glm::normalize(axis)),
+                       false);
+        return true;
+    }
+    if (n == "Skew") {
+        auto v = numberArgs(req, 7);
+        // RI Skew: shear parallel to a2 so that a1 turns by the angle toward a2. With
+        // alpha = angle(a1, a2) the shear factor is cot(alpha - angle) - cot(alpha).
+        glm::dvec3 a1(v[1], v[2], v[3]), a2(v[4], v[5], v[6]);
+        if (glm::length(a1) == 0 || glm::length(a2) == 0) throw RibError(req.where, "Skew: zero axis");
+        a1 = glm::normalize(a1);
+        a2 = glm::normalize(a2);
+        double cosA = std::clamp(glm::dot(a1, a2), -1.0, 1.0), alpha = std::acos(cosA);
+        double theta = glm::radians(double(v[0]));
+        glm::dvec3 nrm = a1 - cosA * a2;
+        if (glm::length(nrm) < 1e-12 || alpha - theta <= 1e-9 || alpha - theta >= 3.14159265)
+            throw RibError(req.where, "Skew: degenerate axes or angle");
+        nrm = glm::normalize(nrm);
+        double r = 1 / std::tan(alpha - theta) - cosA / std::sin(alpha);
+        Mat4 m(1.0);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) m[j][i] += r * a2[i] * nrm[j];
+        applyTransform(req, m, false);
+        return true;
+    }
+    if (n == "Perspective") {
+        auto v = numberArgs(req, 1);
+        if (!(v[0] > 0 && v[0] < 180)) throw RibError(req.where, "Perspective: fov in (0, 180)");
+        double f = 1 / std::tan(glm::radians(double(v[0])) / 2);
+        Mat4 m(0.0);
+        m[0][0] = f, m[1][1] = f, m[2][2] = 1, m[2][3] = 1, m[3][2] = -1;
+        applyTransform(req, m, false);
+        return true;
+    }
+    if (n == "CoordinateSystem" || n == "ScopedCoordinateSystem") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        coordinateSystems_[name] = transform_;
+        return true;
+    }
+    if (n == "CoordSysTransform") {
+        size_t i = 0;
+        std::string name = stringArg(req, &i);
+        if (name == "camera") {
+            Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
+            applyTransform(req, inWorld_ ? worldFromCamera : Mat4(1.0), true);
+            return true;
+        }
+        auto it = coordinateSystems_.find(name);
+        if (it == coordinateSystems_.end())
+            throw RibError(req.where, "CoordSysTransform: no coordinate system \"" + name + "\"");
+        if (motion_.active) applyTransform(req, it->second.matrices[0], true);
+        else transform_ = it->second;
+        return true;
+    }
+    return false;
+}
+
+}  // namespace penumbra

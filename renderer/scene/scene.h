@@ -1,0 +1,25 @@
+// One frame's scene, as the RIB context hands it to the renderer.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "renderer/scene/options.h"
+#include "renderer/scene/primitive.h"
+#include "shading/light.h"
+
+namespace penumbra {
+
+struct LightInstance {
+    std::shared_ptr<LightShader> shader;  // nullptr for a light we could not build
+    std::string name;
+};
+
+struct Scene {
+    Options options;
+    int frame = 0;
+    std::vector<LightInstance> lights;
+    std::vector<Primitive> primitives;
+};
+
+}  // namespace penumbra

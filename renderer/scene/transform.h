@@ -1,0 +1,27 @@
+// A transform with motion keys {t_i, M_i}: one key is static; between keys, linear; outside, held.
+#pragma once
+
+#include <vector>
+
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+struct TransformKeys {
+    std::vector<float> times{0.0f};
+    std::vector<Mat4> matrices{Mat4(1.0)};
+
+    bool isMoving() const;
+    Mat4 at(float time) const;
+    // this * rhs at the union of both key times (rhs applies to points first).
+    TransformKeys then(const TransformKeys &rhs) const;
+    TransformKeys then(const Mat4 &rhs) const;
+    static TransformKeys fromKeys(std::vector<float> times, std::vector<Mat4> matrices);
+};
+
+// Union of two sorted key-time lists.
+std::vector<float> mergeTimes(const std::vector<float> &a, const std::vector<float> &b);
+// Index k and fraction f so that a value at `time` is lerp(key[k], key[k+1], f), held outside.
+void findKey(const std::vector<float> &times, float time, int *k, float *f);
+
+}  // namespace penumbra

@@ -1,0 +1,56 @@
+// Errors and warnings with FILE:LINE context, shared by the RIB boundary and the renderer.
+#pragma once
+
+#include <mutex>
+#include <ostream>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace penumbra {
+
+struct SourceLocation {
+    std::string file;
+    int line = 0;
+    std::string str() const { return file + ":" + std::to_string(line); }
+};
+
+// Thrown for bad user input; the CLI turns it into "FILE:LINE: error: ..." and exit status 1.
+class RibError : public std::runtime_error {
+public:
+    RibError(const SourceLocation &where, const std::string &message)
+        : std::runtime_error(where.str() + ": error: " + message), where_(where), message_(message) {}
+    const SourceLocation &where() const { return where_; }
+    const std::string &message() const { return message_; }
+
+private:
+    SourceLocation where_;
+    std::string message_;
+};
+
+// Collects warnings; "once" warnings are printed for the first request of a kind only.
+// Thread-safe because buckets warn from worker threads.
+class Diagnostics {
+public:
+    explicit Diagnostics(std::ostream *out = nullptr) : out_(out) {}
+    void warning(const SourceLocation &where, const std::string &message);
+    void warningOnce(const std::string &key, const SourceLocation &where,
+                     const std::string &message);
+    void warning(const std::string &message);
+    void warningOnce(const std::string &key, const std::string &message);
+    int warningCount() const {
+        std::lock_guard lock(mutex_);
+        return count_;
+    }
+    void setQuiet(bool quiet) { quiet_ = quiet; }
+
+private:
+    void emit(const std::string &text);
+    std::ostream *out_;
+    bool quiet_ = false;
+    mutable std::mutex mutex_;
+    std::set<std::string> seen_;
+    int count_ = 0;
+};
+
+}  // namespace penumbra

@@ -1,0 +1,49 @@
+// Counter-based hashing and a small PCG generator: samples depend on (frame, pixel, seed) only.
+#pragma once
+
+#include <cstdint>
+
+namespace penumbra {
+
+inline uint64_t mixBits(uint64_t v) {
+    v ^= v >> 31;
+    v *= 0x7fb5d329728ea185ULL;
+    v ^= v >> 27;
+    v *= 0x81dadef4bc2dd44dULL;
+    v ^= v >> 33;
+    return v;
+}
+
+inline uint64_t hashValues(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t d = 0) {
+    uint64_t h = mixBits(a + 0x9e3779b97f4a7c15ULL);
+    h = mixBits(h ^ (b + 0x9e3779b97f4a7c15ULL));
+    h = mixBits(h ^ (c + 0x9e3779b97f4a7c15ULL));
+    return mixBits(h ^ (d + 0x9e3779b97f4a7c15ULL));
+}
+
+// PCG32 (O'Neill), deterministic and cheap to seed per pixel.
+class Rng {
+public:
+    explicit Rng(uint64_t seed, uint64_t stream = 1) {
+        state_ = 0;
+        inc_ = (stream << 1u) | 1u;
+        next();
+        state_ += seed;
+        next();
+    }
+    uint32_t next() {
+        uint64_t old = state_;
+        state_ = old * 6364136223846793005ULL + inc_;
+        uint32_t xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
+        uint32_t rot = uint32_t(old >> 59u);
+        return (xorshifted >> rot) | (xorshifted << ((-rot) & 31));
+    }
+    // Uniform in [0, 1).
+    float uniform() { return float(next() >> 8) * 0x1p-24f; }
+    uint32_t below(uint32_t n) { return uint32_t((uint64_t(next()) * n) >> 32); }
+
+private:
+    uint64_t state_, inc_;
+};
+
+}  // namespace penumbra

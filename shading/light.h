@@ -1,0 +1,33 @@
+// Light shaders: fill L (surface to light, unnormalised) and Cl for a batch of points.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/scene/declarations.h"
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+class TextureService;
+
+class LightShader {
+public:
+    virtual ~LightShader() = default;
+    // Ambient lights have no direction; diffuse() and specular() skip them.
+    virtual bool isAmbient() const { return false; }
+    // L[i] points from P[i] toward the light; Cl[i] is the light arriving there.
+    virtual void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
+                            const TextureService &textures) const = 0;
+};
+
+// Builds a built-in light in the light's coordinate system (cameraFromLight), or nullptr.
+std::shared_ptr<LightShader> makeLightShader(const std::string &name, const ParamList &params,
+                                             const Mat4 &cameraFromLight);
+
+struct LightList {
+    std::vector<const LightShader *> lights;
+};
+
+}  // namespace penumbra

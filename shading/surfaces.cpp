@@ -1,0 +1,169 @@
+// The RI 3.2 Appendix A surfaces, over batches of shading points.
+#include <map>
+
+#include "shading/illuminance.h"
+#include "shading/surface.h"
+#include "shading/texture.h"
+
+namespace penumbra {
+
+namespace {
+
+Color colorParam(const ParamList &p, const char *name, Color fallback) {
+    std::vector<float> v = p.getFloats(name);
+    return v.size() >= 3 ? Color(v[0], v[1], v[2]) : fallback;
+}
+
+// Nf = faceforward(normalize(N), I) and V = -normalize(I), the inputs every lit surface wants.
+struct View {
+    Vec3 Nf, V;
+    View(const ShadingBatch &b, int i) {
+        Vec3 In = safeNormalize(b.I[i]);
+        Nf = faceforward(safeNormalize(b.N[i]), In);
+        V = -In;
+    }
+};
+
+class ConstantSurface : public SurfaceShader {
+public:
+    void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
+        for (int i = 0; i < b.size; ++i) {
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * b.Cs[i];
+        }
+    }
+};
+
+// "null": writes nothing visible but stays opaque, so depth passes see the geometry.
+class NullSurface : public SurfaceShader {
+public:
+    void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
+        for (int i = 0; i < b.size; ++i) {
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = Color(0.0f);
+        }
+    }
+};
+
+class DefaultSurface : public SurfaceShader {
+public:
+    explicit DefaultSurface(const ParamList &p)
+        : Ka_(p.getFloat("Ka", 0.2f)), Kd_(p.getFloat("Kd", 0.8f)) {}
+    void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
+        for (int i = 0; i < b.size; ++i) {
+            float d = glm::dot(safeNormalize(b.I[i]), safeNormalize(b.N[i]));
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * b.Cs[i] * (Ka_ + Kd_ * d * d);
+        }
+    }
+
+private:
+    float Ka_, Kd_;
+};
+
+class MatteSurface : public SurfaceShader {
+public:
+    explicit MatteSurface(const ParamList &p)
+        : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 1)) {}
+    void shade(ShadingBatch &b, const LightList &lights,
+               const TextureService &textures) const override {
+        Illuminance illum(b, lights, textures);
+        FloatInput Ka = bindFloat(b, "Ka", Ka_), Kd = bindFloat(b, "Kd", Kd_);
+        for (int i = 0; i < b.size; ++i) {
+            View view(b, i);
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * b.Cs[i] * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf));
+        }
+    }
+
+private:
+    float Ka_, Kd_;
+};
+
+class MetalSurface : public SurfaceShader {
+public:
+    MetalSurface(const ParamList &p, bool shiny)
+        : Ka_(p.getFloat("Ka", 1)), Ks_(p.getFloat("Ks", 1)), Kr_(p.getFloat("Kr", 1)),
+          roughness_(p.getFloat("roughness", 0.1f)),
+          texturename_(shiny ? p.getString("texturename", "") : "") {}
+    void shade(ShadingBatch &b, const LightList &lights,
+               const TextureService &textures) const override {
+        Illuminance illum(b, lights, textures);
+        for (int i = 0; i < b.size; ++i) {
+            View view(b, i);
+            Color c = Ka_ * illum.ambient(i) + Ks_ * illum.specular(i, view.Nf, view.V, roughness_);
+            if (!texturename_.empty()) {
+                Vec3 R = glm::reflect(-view.V, view.Nf);
+                Vec3 Rw = glm::normalize(transformVector(b.worldFromCamera, R));
+                float env[3] = {0, 0, 0};
+                if (textures.environment(texturename_, Rw, Vec3(0.0f), Vec3(0.0f), 3, env))
+                    c += Kr_ * Color(env[0], env[1], env[2]);
+            }
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * b.Cs[i] * c;
+        }
+    }
+
+private:
+    float Ka_, Ks_, Kr_, roughness_;
+    std::string texturename_;
+};
+
+class PlasticSurface : public SurfaceShader {
+public:
+    PlasticSurface(const ParamList &p, bool painted)
+        : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 0.5f)), Ks_(p.getFloat("Ks", 0.5f)),
+          roughness_(p.getFloat("roughness", 0.1f)),
+          specularcolor_(colorParam(p, "specularcolor", Color(1.0f))),
+          texturename_(painted ? p.getString("texturename", "") : "") {}
+    void shade(ShadingBatch &b, const LightList &lights,
+               const TextureService &textures) const override {
+        Illuminance illum(b, lights, textures);
+        FloatInput Ka = bindFloat(b, "Ka", Ka_), Kd = bindFloat(b, "Kd", Kd_),
+                   Ks = bindFloat(b, "Ks", Ks_), roughness = bindFloat(b, "roughness", roughness_);
+        ColorInput specularcolor = bindColor(b, "specularcolor", specularcolor_);
+        for (int i = 0; i < b.size; ++i) {
+            View view(b, i);
+            Color Ct = b.Cs[i];
+            if (!texturename_.empty()) {
+                float tex[3] = {1, 1, 1};
+                if (textures.texture(texturename_, b.s[i], b.t[i], b.dsdx[i], b.dtdx[i],
+                                     b.dsdy[i], b.dtdy[i], 3, tex))
+                    Ct *= Color(tex[0], tex[1], tex[2]);
+            }
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * (Ct * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf)) +
+                                 specularcolor[i] * Ks[i] *
+                                     illum.specular(i, view.Nf, view.V, roughness[i]));
+        }
+    }
+
+private:
+    float Ka_, Kd_, Ks_, roughness_;
+    Color specularcolor_;
+    std::string texturename_;
+};
+
+}  // namespace
+
+bool isBuiltinSurface(const std::string &name) {
+    static const char *names[] = {"constant", "matte",  "metal",          "shinymetal",
+                                  "plastic",  "paintedplastic", "defaultsurface", "null"};
+    for (const char *n : names)
+        if (name == n) return true;
+    return false;
+}
+
+std::shared_ptr<SurfaceShader> makeSurfaceShader(const std::string &name, const ParamList &p) {
+    if (name == "constant") return std::make_shared<ConstantSurface>();
+    if (name == "null") return std::make_shared<NullSurface>();
+    if (name == "defaultsurface") return std::make_shared<DefaultSurface>(p);
+    if (name == "matte") return std::make_shared<MatteSurface>(p);
+    if (name == "metal") return std::make_shared<MetalSurface>(p, false);
+    if (name == "shinymetal") return std::make_shared<MetalSurface>(p, true);
+    if (name == "plastic") return std::make_shared<PlasticSurface>(p, false);
+    if (name == "paintedplastic") return std::make_shared<PlasticSurface>(p, true);
+    return nullptr;
+}
+
+}  // namespace penumbra

@@ -1,0 +1,68 @@
+#include "shading/texture.h"
+
+#include <filesystem>
+
+#include <OpenImageIO/Imath.h>
+#include <OpenImageIO/texture.h>
+
+namespace penumbra {
+
+TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath)
+    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)) {
+    // A private system (not the shared one) so frames and tests never see each other's cache.
+    system_ = OIIO::TextureSystem::create(false);
+    system_->attribute("automip", 1);
+}
+
+TextureService::~TextureService() { OIIO::TextureSystem::destroy(system_); }
+
+std::string TextureService::resolve(const std::string &name) const {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (fs::exists(name, ec)) return name;
+    for (const std::string &dir : searchPath_) {
+        fs::path p = fs::path(dir) / name;
+        if (fs::exists(p, ec)) return p.string();
+    }
+    return {};
+}
+
+bool TextureService::texture(const std::string &name, float s, float t, float dsdx, float dtdx,
+                             float dsdy, float dtdy, int nchannels, float *out) const {
+    std::string path = resolve(name);
+    if (path.empty()) {
+        diagnostics_.warningOnce("texture:" + name, "cannot find texture \"" + name + "\"");
+        return false;
+    }
+    OIIO::TextureOpt opt;
+    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
+    bool ok = system_->texture(OIIO::ustring(path), opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels,
+                               out);
+    if (!ok) {
+        std::string err = system_->geterror();
+        diagnostics_.warningOnce("texture:" + name,
+                                 "cannot read texture \"" + name + "\": " + err);
+    }
+    return ok;
+}
+
+bool TextureService::environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx,
+                                 const Vec3 &dRdy, int nchannels, float *out) const {
+    std::string path = resolve(name);
+    if (path.empty()) {
+        diagnostics_.warningOnce("env:" + name, "cannot find environment map \"" + name + "\"");
+        return false;
+    }
+    OIIO::TextureOpt opt;
+    // OIIO's lat-long convention is y-up; RenderMan environment maps are z-up.
+    Imath::V3f r(R.x, R.z, R.y), rx(dRdx.x, dRdx.z, dRdx.y), ry(dRdy.x, dRdy.z, dRdy.y);
+    bool ok = system_->environment(OIIO::ustring(path), opt, r, rx, ry, nchannels, out);
+    if (!ok) {
+        std::string err = system_->geterror();
+        diagnostics_.warningOnce("env:" + name,
+                                 "cannot read environment map \"" + name + "\": " + err);
+    }
+    return ok;
+}
+
+}  // namespace penumbra

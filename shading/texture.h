@@ -1,0 +1,40 @@
+// The texture service: filtered texture and environment lookups through OIIO's TextureSystem.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/util/diagnostics.h"
+#include "renderer/util/math.h"
+
+#include <OpenImageIO/oiioversion.h>
+
+OIIO_NAMESPACE_BEGIN
+class TextureSystem;
+OIIO_NAMESPACE_END
+
+namespace penumbra {
+
+class TextureService {
+public:
+    TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {});
+    ~TextureService();
+    TextureService(const TextureService &) = delete;
+    TextureService &operator=(const TextureService &) = delete;
+
+    // Filtered lookup of nchannels (1..4); false and `out` unchanged when the map is missing.
+    bool texture(const std::string &name, float s, float t, float dsdx, float dtdx, float dsdy,
+                 float dtdy, int nchannels, float *out) const;
+    // Lat-long environment lookup of direction R (world-free: the map's own space).
+    bool environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx, const Vec3 &dRdy,
+                     int nchannels, float *out) const;
+    std::string resolve(const std::string &name) const;
+
+private:
+    Diagnostics &diagnostics_;
+    std::vector<std::string> searchPath_;
+    OIIO::TextureSystem *system_;
+};
+
+}  // namespace penumbra
