@@ -48,3 +48,20 @@ if(BUILD_TESTING)
   catch_discover_tests(penumbra_tests WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   add_dependencies(penumbra_tests penumbra)
 endif()
+
+# Every RIB of the shared corpus renders and writes its displays (when the corpus is there).
+set(PENUMBRA_CORPUS "${CMAKE_CURRENT_SOURCE_DIR}/../shared/rib-corpus/aqsis" CACHE PATH
+    "The RIB corpus to render in the tests")
+if(BUILD_TESTING AND EXISTS "${PENUMBRA_CORPUS}")
+  file(GLOB_RECURSE CORPUS_RIBS RELATIVE "${PENUMBRA_CORPUS}" "${PENUMBRA_CORPUS}/*.rib")
+  foreach(rib ${CORPUS_RIBS})
+    get_filename_component(name "${rib}" NAME)
+    if(name STREQUAL "world.rib" OR name STREQUAL "lights.rib")
+      continue()  # archives read by the scenes beside them
+    endif()
+    add_test(NAME "corpus:${rib}"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_corpus_file.sh
+        $<TARGET_FILE:penumbra> ${PENUMBRA_CORPUS} ${rib})
+    set_tests_properties("corpus:${rib}" PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

@@ -118,7 +118,12 @@ int main(int argc, char **argv) {
     try {
         for (Job &job : jobs) {
             if (job.make) job.make();
-            if (job.scene) frames.push_back(renderFrame(*job.scene, settings, diagnostics));
+            if (job.scene) {
+                if (job.scene->options.displays.empty())
+                    diagnostics.warningOnce("nodisplay", "frame " + std::to_string(job.scene->frame) +
+                                                             " has no Display; nothing is written");
+                frames.push_back(renderFrame(*job.scene, settings, diagnostics).stats);
+            }
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "penumbra: error: %s\n", e.what());

@@ -87,8 +87,10 @@ bool Dicer::bound(Piece &piece) const {
     return r.overlaps(screen);
 }
 
-// Raster length of the straight parameter line a-b at key 0, in shading-rate units; -1 when any
-// point lies behind the eye epsilon (no rate can be trusted there).
+// Segments for the straight parameter line a-b: its raster length at key 0 over the micropolygon
+// edge length sqrt(ShadingRate), lengthened where the line is blurred. A function of the line
+// alone, so the pieces on both sides of an edge dice it alike. -1 when a point lies behind the
+// eye epsilon (no rate can be trusted there).
 int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
     Vec2 uv[EdgeSamples + 1];
     for (int i = 0; i <= EdgeSamples; ++i) uv[i] = a + (b - a) * (float(i) / EdgeSamples);
@@ -97,14 +99,41 @@ int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
     prim.positions(0, EdgeSamples + 1, uv, P);
     float eps = eyeEpsilon(camera_);
     float length = 0;
-    Vec3 prev{0.0f};
+    Vec3 r0[EdgeSamples + 1];
     for (int i = 0; i <= EdgeSamples; ++i) {
         if (camera_.projection == ProjectionKind::Perspective && P[i].z < eps) return -1;
-        Vec3 r = camera_.rasterFromCamera(P[i]);
-        if (i > 0) length += glm::length(Vec2(r.x - prev.x, r.y - prev.y));
-        prev = r;
+        r0[i] = camera_.rasterFromCamera(P[i]);
+        if (i > 0) length += glm::length(Vec2(r0[i] - r0[i - 1]));
     }
-    float rate = std::sqrt(std::max(prim.attributes->shadingRate, 1e-4f));
+    // Blur in pixels at the least blurred point of the line: circle of confusion, motion path.
+    const Attributes &attr = *prim.attributes;
+    float blur = Infinity;
+    bool blurred = false;
+    if (camera_.depthOfField && attr.focusFactor > 0) {
+        blurred = true;
+        for (int i = 0; i <= EdgeSamples; ++i)
+            blur = std::min(blur, attr.focusFactor * 2 * std::abs(camera_.cocRadiusX(P[i].z)));
+    }
+    if (settings_.motion && prim.isMoving() && attr.motionFactor > 0) {
+        float travel[EdgeSamples + 1] = {};
+        Vec3 prev[EdgeSamples + 1], cur[EdgeSamples + 1];
+        std::copy(r0, r0 + EdgeSamples + 1, prev);
+        for (size_t key = 1; key < prim.times.size(); ++key) {
+            prim.positions(int(key), EdgeSamples + 1, uv, P);
+            for (int i = 0; i <= EdgeSamples; ++i) {
+                cur[i] = P[i].z > eps ? camera_.rasterFromCamera(P[i]) : prev[i];
+                travel[i] += glm::length(Vec2(cur[i] - prev[i]));
+                prev[i] = cur[i];
+            }
+        }
+        float m = Infinity;
+        for (float t : travel) m = std::min(m, attr.motionFactor * t);
+        blur = blurred ? std::max(blur, m) : m;
+        blurred = true;
+    }
+    // Up to 4 pixels of blur keep the shading rate; beyond, micropolygons grow with the blur.
+    float coarsen = blurred && std::isfinite(blur) ? std::max(1.0f, blur / 4) : 1.0f;
+    float rate = std::sqrt(std::max(attr.shadingRate, 1e-4f)) * coarsen;
     double segments = std::ceil(double(length) / rate);
     if (!std::isfinite(segments)) return -1;
     return int(std::clamp(segments, 1.0, 1e8));

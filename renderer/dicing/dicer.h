@@ -18,6 +18,7 @@ struct DiceSettings {
     int eyeSplits = 48;   // splits of a piece that straddles the eye plane before it is dropped
     int maxDepth = 96;    // any split deeper than this is dropped with a warning
     float marginX = 1, marginY = 1;  // raster margin added to the screen (filter radius)
+    bool motion = false;             // the shutter is open: moving primitives blur
 };
 
 class Dicer {

@@ -1,42 +1,52 @@
-// Point-in-micropolygon: each micropolygon is two triangles split along v00-v11, tested with
-// edge functions evaluated in a canonical edge direction, so an edge gives bit-identical values
-// from both sides, and a sample exactly on it goes to exactly one side (a top-left style rule).
+// Point-in-micropolygon for bilinear quads (convex, concave, bow-tie or degenerate): the
+// even-odd rule over the four edges, each edge oriented upward so its crossing test gives the
+// same answer from the micropolygons on both sides, with half-open spans in y so that a sample
+// exactly on a shared edge or vertex belongs to exactly one of them.
 #pragma once
 
 #include "renderer/util/math.h"
 
 namespace penumbra {
 
-// Edge function of (p -> q) at s, computed from the lexicographically smaller end.
-inline float edgeFunction(Vec2 p, Vec2 q, Vec2 s, bool *flipped) {
-    *flipped = q.x < p.x || (q.x == p.x && q.y < p.y);
-    if (*flipped) std::swap(p, q);
-    float e = (q.x - p.x) * (s.y - p.y) - (q.y - p.y) * (s.x - p.x);
-    return *flipped ? -e : e;
+// Does the rightward ray from s cross edge a-b? Half-open in y; on the edge counts as right.
+inline bool crossesEdge(Vec2 a, Vec2 b, Vec2 s) {
+    if (a.y == b.y) return false;
+    if (a.y > b.y) std::swap(a, b);
+    if (s.y < a.y || s.y >= b.y) return false;
+    float e = (b.x - a.x) * (s.y - a.y) - (b.y - a.y) * (s.x - a.x);
+    return e > 0;
 }
 
-// Inside test for triangle abc; on success the barycentric weights of a, b, c.
-inline bool insideTriangle(Vec2 a, Vec2 b, Vec2 c, Vec2 s, float *wa, float *wb, float *wc) {
-    bool fab, fbc, fca;
-    float eab = edgeFunction(a, b, s, &fab);
-    float ebc = edgeFunction(b, c, s, &fbc);
-    float eca = edgeFunction(c, a, s, &fca);
-    float area = eab + ebc + eca;
-    if (!(area != 0)) return false;  // zero-area (or NaN) triangles cover nothing
-    float sign = area > 0 ? 1.0f : -1.0f;
-    // On an edge (value exactly 0): the triangle on the positive side of the canonical edge wins.
-    auto accept = [sign](float e, bool flipped) {
-        float v = e * sign;
-        if (v > 0) return true;
-        if (v < 0) return false;
-        return (flipped ? -sign : sign) > 0;
-    };
-    if (!accept(eab, fab) || !accept(ebc, fbc) || !accept(eca, fca)) return false;
-    float inv = 1 / area;
-    *wa = ebc * inv;
-    *wb = eca * inv;
-    *wc = eab * inv;
-    return true;
+// Corners in grid order: p00, p10, p01, p11 (the boundary runs p00 p10 p11 p01).
+inline bool insideQuad(const Vec2 &p00, const Vec2 &p10, const Vec2 &p01, const Vec2 &p11,
+                       const Vec2 &s) {
+    bool inside = crossesEdge(p00, p10, s);
+    inside ^= crossesEdge(p10, p11, s);
+    inside ^= crossesEdge(p11, p01, s);
+    inside ^= crossesEdge(p01, p00, s);
+    return inside;
+}
+
+// Bilinear parameters (u, v) of s inside the quad, clamped to [0, 1]^2 (after Quilez).
+inline Vec2 inverseBilinear(const Vec2 &p00, const Vec2 &p10, const Vec2 &p01, const Vec2 &p11,
+                            const Vec2 &s) {
+    auto cross = [](Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; };
+    Vec2 e = p10 - p00, f = p01 - p00, g = p00 - p10 + p11 - p01, h = s - p00;
+    float k2 = cross(g, f), k1 = cross(e, f) + cross(h, g), k0 = cross(h, e);
+    float v;
+    if (std::abs(k2) < 1e-6f * (std::abs(k1) + 1e-30f)) {
+        v = k1 != 0 ? -k0 / k1 : 0.5f;
+    } else {
+        float w = k1 * k1 - 4 * k0 * k2;
+        w = w > 0 ? std::sqrt(w) : 0;
+        float v1 = (-k1 - w) / (2 * k2), v2 = (-k1 + w) / (2 * k2);
+        v = (v1 >= -1e-3f && v1 <= 1 + 1e-3f) ? v1 : v2;
+    }
+    v = clamp01(std::isfinite(v) ? v : 0.5f);
+    Vec2 den = e + g * v;
+    float u = std::abs(den.x) > std::abs(den.y) ? (h.x - f.x * v) / den.x : (h.y - f.y * v) / den.y;
+    u = clamp01(std::isfinite(u) ? u : 0.5f);
+    return Vec2(u, v);
 }
 
 }  // namespace penumbra

@@ -56,7 +56,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     const SampleSet &S = samples_;
     const int N = S.perPixel;
 
-    // Bound over all keys and the lens.
+    // Bound over all keys.
     Bounds2f box;
     float zmin = Infinity, zmax = -Infinity;
     for (int k = 0; k < (Moving ? keys : 1); ++k)
@@ -67,131 +67,177 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             zmax = std::max(zmax, p.z);
         }
     if (zmax < settings_.nearClip || zmin > settings_.farClip) return;
-    // The lens widens the bound by the largest circle of confusion over the depth range.
+
+    // The lens shifts a vertex by lens * lensScale * w with w = 1/focaldistance - 1/z, which is
+    // monotonic in z: its range over the micropolygon comes from the depth range.
+    float wlo = 0, whi = 0;
+    Bounds2f full = box;
     Vec2 coc(0.0f);
     if (Lens) {
-        auto radius = [&](float scale) {
-            return std::max(std::abs(scale * (settings_.invFocalDistance - 1 / zmin)),
-                            std::abs(scale * (settings_.invFocalDistance - 1 / zmax)));
-        };
-        coc = Vec2(radius(settings_.lensScaleX), radius(settings_.lensScaleY));
-        box.lo -= coc;
-        box.hi += coc;
+        wlo = settings_.invFocalDistance - 1 / zmin;
+        whi = settings_.invFocalDistance - 1 / zmax;
+        float w = std::max(std::abs(wlo), std::abs(whi));
+        coc = Vec2(settings_.lensScaleX * w, settings_.lensScaleY * w);
+        full.lo -= coc;
+        full.hi += coc;
     }
-    int x0 = std::max(S.rect.x0, int(std::floor(box.lo.x)));
-    int x1 = std::min(S.rect.x1 - 1, int(std::floor(box.hi.x)));
-    int y0 = std::max(S.rect.y0, int(std::floor(box.lo.y)));
-    int y1 = std::min(S.rect.y1 - 1, int(std::floor(box.hi.y)));
+    const int x0 = std::max(S.rect.x0, int(std::floor(full.lo.x)));
+    const int x1 = std::min(S.rect.x1 - 1, int(std::floor(full.hi.x)));
+    const int y0 = std::max(S.rect.y0, int(std::floor(full.lo.y)));
+    const int y1 = std::min(S.rect.y1 - 1, int(std::floor(full.hi.y)));
     if (x0 > x1 || y0 > y1) return;
     ++counters_.micropolygons;
 
-    // Moving: cut the shutter into intervals with their own, tighter bounds.
-    int intervals = 1;
-    if (Moving) {
-        float extent = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        intervals = std::clamp(int(extent / 2), 1, N);
-    }
-    const Vec3 *P0[4];
-    for (int c = 0; c < 4; ++c) P0[c] = &g.positions[0][idx[c]];
     float *values = scratch_.data();
     const bool opaque = g.Oi[idx[0]] == Color(1.0f) && g.Oi[idx[1]] == Color(1.0f) &&
                         g.Oi[idx[2]] == Color(1.0f) && g.Oi[idx[3]] == Color(1.0f);
 
-    for (int iv = 0; iv < intervals; ++iv) {
-        int s0 = iv * N / intervals, s1 = (iv + 1) * N / intervals;
-        int ix0 = x0, ix1 = x1, iy0 = y0, iy1 = y1;
-        Bounds2f bound = box;
-        if (Moving && intervals > 1) {
-            // Interval bound: positions at its ends and at any key inside (piecewise linear).
-            float dur = S.shutterClose - S.shutterOpen;
-            float ta = S.shutterOpen + dur * s0 / N, tb = S.shutterOpen + dur * s1 / N;
-            Bounds2f ib;
-            auto addTime = [&](float t) {
-                int k;
-                float f;
-                findKey(g.keyTimes, t, &k, &f);
-                for (int c = 0; c < 4; ++c) {
-                    const Vec3 &a = g.positions[k][idx[c]];
-                    const Vec3 &b = g.positions[std::min(k + 1, keys - 1)][idx[c]];
-                    ib.extend(Vec2(a.x + (b.x - a.x) * f, a.y + (b.y - a.y) * f));
-                }
-            };
-            addTime(ta);
-            addTime(tb);
-            for (float kt : g.keyTimes)
-                if (kt > ta && kt < tb) addTime(kt);
-            ib.lo -= coc;
-            ib.hi += coc;
-            bound = ib;
-            ix0 = std::max(x0, int(std::floor(ib.lo.x)));
-            ix1 = std::min(x1, int(std::floor(ib.hi.x)));
-            iy0 = std::max(y0, int(std::floor(ib.lo.y)));
-            iy1 = std::min(y1, int(std::floor(ib.hi.y)));
+    // The visible-surface test of one sample at its own time and lens position.
+    auto test = [&](size_t s) {
+        ++counters_.sampleTests;
+        Vec3 v[4];
+        if (Moving) {
+            int k;
+            float f;
+            findKey(g.keyTimes, S.time[s], &k, &f);
+            int k1 = std::min(k + 1, keys - 1);
+            for (int c = 0; c < 4; ++c)
+                v[c] = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
+        } else {
+            for (int c = 0; c < 4; ++c) v[c] = g.positions[0][idx[c]];
         }
-        for (int py = iy0; py <= iy1; ++py)
-            for (int px = ix0; px <= ix1; ++px) {
-                size_t base = S.pixelIndex(px, py) * N;
-                for (int si = s0; si < s1; ++si) {
-                    size_t s = base + si;
-                    // Only samples inside the bound are tested.
-                    if (S.x[s] < bound.lo.x || S.x[s] > bound.hi.x || S.y[s] < bound.lo.y ||
-                        S.y[s] > bound.hi.y)
-                        continue;
-                    ++counters_.sampleTests;
-                    Vec3 v[4];
-                    if (Moving) {
-                        int k;
-                        float f;
-                        findKey(g.keyTimes, S.time[s], &k, &f);
-                        int k1 = std::min(k + 1, keys - 1);
-                        for (int c = 0; c < 4; ++c)
-                            v[c] = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
-                    } else {
-                        for (int c = 0; c < 4; ++c) v[c] = *P0[c];
-                    }
-                    if (Lens) {
-                        // Each vertex shifts by its own circle of confusion (the thin lens).
-                        for (int c = 0; c < 4; ++c) {
-                            float w = settings_.invFocalDistance - 1 / v[c].z;
-                            v[c].x += S.lensU[s] * settings_.lensScaleX * w;
-                            v[c].y += S.lensV[s] * settings_.lensScaleY * w;
-                        }
-                    }
-                    Vec2 sp(S.x[s], S.y[s]);
-                    float wa, wb, wc;
-                    int ia, ib, ic;
-                    if (insideTriangle(Vec2(v[0]), Vec2(v[1]), Vec2(v[3]), sp, &wa, &wb, &wc)) {
-                        ia = 0, ib = 1, ic = 3;
-                    } else if (insideTriangle(Vec2(v[0]), Vec2(v[3]), Vec2(v[2]), sp, &wa, &wb,
-                                              &wc)) {
-                        ia = 0, ib = 3, ic = 2;
-                    } else {
-                        continue;
-                    }
-                    float z = wa * v[ia].z + wb * v[ib].z + wc * v[ic].z;
-                    if (!(z >= settings_.nearClip && z <= settings_.farClip)) continue;
-                    if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) continue;
-                    ++counters_.sampleHits;
-                    int va = idx[ia], vb = idx[ib], vc = idx[ic];
-                    if (g.smooth) {
-                        Color ci = wa * g.Ci[va] + wb * g.Ci[vb] + wc * g.Ci[vc];
-                        Color oi = wa * g.Oi[va] + wb * g.Oi[vb] + wc * g.Oi[vc];
-                        values[0] = ci.x, values[1] = ci.y, values[2] = ci.z;
-                        values[3] = oi.x, values[4] = oi.y, values[5] = oi.z;
-                        for (int c = 0; c < channels_; ++c)
-                            values[6 + c] = wa * g.channels[va * channels_ + c] +
-                                            wb * g.channels[vb * channels_ + c] +
-                                            wc * g.channels[vc * channels_ + c];
-                    } else {
-                        int v0 = idx[0];
-                        values[0] = g.Ci[v0].x, values[1] = g.Ci[v0].y, values[2] = g.Ci[v0].z;
-                        values[3] = g.Oi[v0].x, values[4] = g.Oi[v0].y, values[5] = g.Oi[v0].z;
-                        for (int c = 0; c < channels_; ++c)
-                            values[6 + c] = g.channels[v0 * channels_ + c];
-                    }
-                    store(s, z, values, opaque, g.matte);
-                }
+        if (Lens) {
+            // Each vertex shifts by its own circle of confusion (the thin lens).
+            for (int c = 0; c < 4; ++c) {
+                float w = settings_.invFocalDistance - 1 / v[c].z;
+                v[c].x += S.lensU[s] * settings_.lensScaleX * w;
+                v[c].y += S.lensV[s] * settings_.lensScaleY * w;
             }
+        }
+        Vec2 sp(S.x[s], S.y[s]);
+        Vec2 q00(v[0]), q10(v[1]), q01(v[2]), q11(v[3]);
+        if (!insideQuad(q00, q10, q01, q11, sp)) return;
+        // Depth and values by bilinear interpolation at the hit (lerp form: exact where the
+        // corners agree).
+        Vec2 uv = inverseBilinear(q00, q10, q01, q11, sp);
+        float z = lerp(lerp(v[0].z, v[1].z, uv.x), lerp(v[2].z, v[3].z, uv.x), uv.y);
+        if (!(z >= settings_.nearClip && z <= settings_.farClip)) return;
+        if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) return;
+        ++counters_.sampleHits;
+        if (g.smooth) {
+            auto bilerp = [&](const Color &a, const Color &b, const Color &c, const Color &d) {
+                return lerp(lerp(a, b, uv.x), lerp(c, d, uv.x), uv.y);
+            };
+            Color ci = bilerp(g.Ci[idx[0]], g.Ci[idx[1]], g.Ci[idx[2]], g.Ci[idx[3]]);
+            Color oi = bilerp(g.Oi[idx[0]], g.Oi[idx[1]], g.Oi[idx[2]], g.Oi[idx[3]]);
+            values[0] = ci.x, values[1] = ci.y, values[2] = ci.z;
+            values[3] = oi.x, values[4] = oi.y, values[5] = oi.z;
+            for (int c = 0; c < channels_; ++c) {
+                const float *ch = g.channels;
+                values[6 + c] = lerp(lerp(ch[idx[0] * channels_ + c], ch[idx[1] * channels_ + c], uv.x),
+                                     lerp(ch[idx[2] * channels_ + c], ch[idx[3] * channels_ + c], uv.x),
+                                     uv.y);
+            }
+        } else {
+            int v0 = idx[0];
+            values[0] = g.Ci[v0].x, values[1] = g.Ci[v0].y, values[2] = g.Ci[v0].z;
+            values[3] = g.Oi[v0].x, values[4] = g.Oi[v0].y, values[5] = g.Oi[v0].z;
+            for (int c = 0; c < channels_; ++c) values[6 + c] = g.channels[v0 * channels_ + c];
+        }
+        store(s, z, values, opaque, g.matte);
+    };
+    auto inside = [&](const Bounds2f &b, size_t s) {
+        return S.x[s] >= b.lo.x && S.x[s] <= b.hi.x && S.y[s] >= b.lo.y && S.y[s] <= b.hi.y;
+    };
+    // Calls visit(first sample of the pixel) for each pixel the bound touches.
+    auto forPixels = [&](const Bounds2f &b, auto &&visit) {
+        int px0 = std::max(x0, int(std::floor(b.lo.x))), px1 = std::min(x1, int(std::floor(b.hi.x)));
+        int py0 = std::max(y0, int(std::floor(b.lo.y))), py1 = std::min(y1, int(std::floor(b.hi.y)));
+        for (int py = py0; py <= py1; ++py)
+            for (int px = px0; px <= px1; ++px) visit(S.pixelIndex(px, py) * N);
+    };
+
+    // Lens shift of each lens stratum: its lens-space bound times the range of w.
+    auto lensShift = [&](int k) {
+        const Bounds2f &lens = S.lensStratumBounds[k];
+        auto range = [&](float l0, float l1, float scale, float *lo, float *hi) {
+            float a = l0 * wlo, b = l0 * whi, c = l1 * wlo, d = l1 * whi;
+            *lo = std::min({a, b, c, d}) * scale;
+            *hi = std::max({a, b, c, d}) * scale;
+        };
+        Bounds2f r;
+        range(lens.lo.x, lens.hi.x, settings_.lensScaleX, &r.lo.x, &r.hi.x);
+        range(lens.lo.y, lens.hi.y, settings_.lensScaleY, &r.lo.y, &r.hi.y);
+        return r;
+    };
+    if (Lens && !Moving) {
+        // Defocus: one bound per lens stratum, holding one sample of every pixel.
+        for (int k = 0; k < N; ++k) {
+            Bounds2f shift = lensShift(k);
+            Bounds2f b{box.lo + shift.lo, box.hi + shift.hi};
+            forPixels(b, [&](size_t base) {
+                size_t s = S.lensOrder[base + k];
+                if (inside(b, s)) test(s);
+            });
+        }
+    } else if (Moving) {
+        std::vector<Bounds2f> &shifts = shiftScratch_;
+        if (Lens) {
+            shifts.resize(N);
+            for (int k = 0; k < N; ++k) shifts[k] = lensShift(k);
+        }
+        // Motion: cut the shutter into intervals with their own, tighter bounds. Samples are
+        // time-sorted in each pixel, so an interval is a run of sample indices.
+        float extent = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+        int intervals = std::clamp(int(extent / 2), 1, N);
+        float dur = S.shutterClose - S.shutterOpen;
+        for (int iv = 0; iv < intervals; ++iv) {
+            int s0 = iv * N / intervals, s1 = (iv + 1) * N / intervals;
+            Bounds2f b = box;
+            if (intervals > 1) {
+                // Positions at the interval's ends and at any key inside (piecewise linear).
+                float ta = S.shutterOpen + dur * s0 / N, tb = S.shutterOpen + dur * s1 / N;
+                b = Bounds2f{};
+                auto addTime = [&](float t) {
+                    int k;
+                    float f;
+                    findKey(g.keyTimes, t, &k, &f);
+                    int k1 = std::min(k + 1, keys - 1);
+                    for (int c = 0; c < 4; ++c) {
+                        Vec3 p = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
+                        b.extend(Vec2(p.x, p.y));
+                    }
+                };
+                addTime(ta);
+                addTime(tb);
+                for (float kt : g.keyTimes)
+                    if (kt > ta && kt < tb) addTime(kt);
+            }
+            if (Lens) {
+                // Motion and defocus: each sample's bound is its interval's, shifted by its
+                // lens stratum's circle of confusion.
+                Bounds2f all = b;
+                all.lo -= coc;
+                all.hi += coc;
+                forPixels(all, [&](size_t base) {
+                    for (int si = s0; si < s1; ++si) {
+                        size_t s = base + si;
+                        const Bounds2f &shift = shifts[S.lensStratum[s]];
+                        if (inside(Bounds2f{b.lo + shift.lo, b.hi + shift.hi}, s)) test(s);
+                    }
+                });
+                continue;
+            }
+            forPixels(b, [&](size_t base) {
+                for (int si = s0; si < s1; ++si)
+                    if (inside(b, base + si)) test(base + si);
+            });
+        }
+    } else {
+        forPixels(box, [&](size_t base) {
+            for (int si = 0; si < N; ++si)
+                if (inside(box, base + si)) test(base + si);
+        });
     }
 }
 

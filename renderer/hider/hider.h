@@ -77,6 +77,7 @@ private:
     std::vector<float> color_, alpha_, channelOut_, nearestZ_;
     HiderCounters counters_;
     std::vector<float> scratch_;
+    std::vector<Bounds2f> shiftScratch_;
 };
 
 }  // namespace penumbra

@@ -28,6 +28,11 @@ struct SampleSet {
     int perPixel = 0;
     float shutterOpen = 0, shutterClose = 0;
     std::vector<float> x, y, time, lensU, lensV;
+    // Per pixel, the sample holding each lens stratum; and each stratum's lens-space bound, so
+    // the hider can bound a defocused micropolygon per stratum.
+    std::vector<uint32_t> lensOrder;
+    std::vector<uint16_t> lensStratum;  // per sample: which lens stratum it holds
+    std::vector<Bounds2f> lensStratumBounds;
     size_t pixelIndex(int px, int py) const {
         return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
     }

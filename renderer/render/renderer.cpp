@@ -75,7 +75,7 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
 
 }  // namespace
 
-FrameStats renderFrame(const Scene &scene, const RenderSettings &settings, Diagnostics &diagnostics) {
+FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diagnostics &diagnostics) {
     auto start = Clock::now();
     const Options &options = scene.options;
     FrameStats stats;
@@ -88,7 +88,8 @@ FrameStats renderFrame(const Scene &scene, const RenderSettings &settings, Diagn
 
     Camera camera = Camera::fromOptions(options);
     ChannelLayout layout = layoutFor(options, diagnostics);
-    Film film(options.xres, options.yres, options.filter, layout);
+    auto filmPtr = std::make_shared<Film>(options.xres, options.yres, options.filter, layout);
+    Film &film = *filmPtr;
     std::vector<std::string> texturePath;
     if (auto it = options.searchPaths.find("texture"); it != options.searchPaths.end())
         texturePath = it->second;
@@ -106,6 +107,7 @@ FrameStats renderFrame(const Scene &scene, const RenderSettings &settings, Diagn
     dice.eyeSplits = options.eyeSplits;
     dice.marginX = options.filter.xwidth / 2 + 1;
     dice.marginY = options.filter.ywidth / 2 + 1;
+    dice.motion = options.motionBlur();
     Dicer dicer(camera, dice, diagnostics);
     std::vector<std::vector<Piece>> perPrimitive(scene.primitives.size());
     StageTimer diceTime, shadeTime, hideTime, filterTime;
@@ -280,7 +282,7 @@ FrameStats renderFrame(const Scene &scene, const RenderSettings &settings, Diagn
         std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
                      scene.frame, options.xres, options.yres, (unsigned long long)stats.grids,
                      (unsigned long long)stats.micropolygons, stats.total);
-    return stats;
+    return {stats, filmPtr};
 }
 
 }  // namespace penumbra

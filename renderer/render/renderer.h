@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "renderer/render/stats.h"
@@ -19,7 +20,14 @@ struct RenderSettings {
     std::string outputOverride;  // -o: replaces the first display's name
 };
 
-FrameStats renderFrame(const Scene &scene, const RenderSettings &settings,
-                       Diagnostics &diagnostics);
+class Film;
+
+struct FrameResult {
+    FrameStats stats;
+    std::shared_ptr<Film> film;  // the filtered frame, for callers that read pixels
+};
+
+FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
+                        Diagnostics &diagnostics);
 
 }  // namespace penumbra

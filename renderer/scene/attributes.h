@@ -33,7 +33,8 @@ struct Attributes {
     Basis uBasis = Basis::bezier(), vBasis = Basis::bezier();
     float textureCoordinates[8] = {0, 0, 1, 0, 0, 1, 1, 1};
     std::vector<bool> lightsOn;  // indexed by scene light index
-    float motionFactor = 0, focusFactor = 0;
+    // GeometricApproximation: blurred geometry dices coarser (see Dicer::lineRate).
+    float motionFactor = 1, focusFactor = 1;
     bool castsShadows = true;
     float detailArea = -1;  // raster area of the Detail bound, -1 when none was given
     bool hasDetailRange = false;

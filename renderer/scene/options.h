@@ -60,7 +60,6 @@ struct Options {
     int bucketX = 16, bucketY = 16;
     int gridSize = 256;
     int eyeSplits = 48;
-    float motionFactor = 0, focusFactor = 0;
     std::map<std::string, std::vector<std::string>> searchPaths;
 
     float aspect() const { return frameAspect > 0 ? frameAspect : xres * pixelAspect / yres; }

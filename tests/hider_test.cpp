@@ -1,0 +1,143 @@
+// The hiding stage through its public header alone: micropolygons and samples in, coverage out.
+#include <catch2/catch.hpp>
+
+#include "renderer/hider/hider.h"
+
+using namespace penumbra;
+
+namespace {
+
+// A one-micropolygon grid over the raster square [x0, x1] x [y0, y1] at depth z.
+struct Square {
+    std::vector<Vec3> P;
+    std::vector<Color> Ci, Oi;
+    Square(float x0, float y0, float x1, float y1, float z, Color c = Color(1.0f), float o = 1)
+        : P{Vec3(x0, y0, z), Vec3(x1, y0, z), Vec3(x0, y1, z), Vec3(x1, y1, z)},
+          Ci(4, c * o), Oi(4, Color(o)) {}
+    MicroGrid grid() const {
+        MicroGrid g;
+        g.nu = g.nv = 1;
+        g.positions = {P.data()};
+        g.Ci = Ci.data();
+        g.Oi = Oi.data();
+        return g;
+    }
+};
+
+SampleSet samples(int w, int h, int n, uint64_t seed = 1) {
+    SampleSettings s;
+    s.nx = s.ny = n;
+    s.seed = seed;
+    SampleSet set;
+    generateSamples(s, PixelRect{0, 0, w, h}, set);
+    return set;
+}
+
+double coverage(const Hider &h) {
+    double a = 0;
+    for (size_t i = 0; i < h.samples().size(); ++i) a += h.alpha(i);
+    return a / h.samples().perPixel;
+}
+
+}  // namespace
+
+TEST_CASE("an opaque square covers its area in pixels") {
+    SampleSet set = samples(32, 32, 4);
+    Hider hider(HiderSettings{}, set);
+    Square sq(5.25f, 3.5f, 21.75f, 19.0f, 2);
+    hider.insert(sq.grid());
+    hider.resolve();
+    CHECK(coverage(hider) == Approx(16.5 * 15.5).epsilon(0.01));
+    // Depth where covered, infinity elsewhere.
+    for (size_t i = 0; i < set.size(); ++i) {
+        bool in = set.x[i] > 5.25f && set.x[i] < 21.75f && set.y[i] > 3.5f && set.y[i] < 19;
+        if (in) CHECK(hider.depth(i) == 2);
+        if (set.x[i] < 5 || set.x[i] > 22) CHECK(std::isinf(hider.depth(i)));
+    }
+}
+
+TEST_CASE("the nearer surface wins; transparency composites in depth order") {
+    SampleSet set = samples(8, 8, 2);
+    Hider hider(HiderSettings{}, set);
+    Square back(0, 0, 8, 8, 5, Color(1, 0, 0));
+    Square front(0, 0, 8, 8, 2, Color(0, 1, 0), 0.5f);
+    Square hidden(0, 0, 8, 8, 9, Color(0, 0, 1), 0.5f);
+    hider.insert(front.grid());
+    hider.insert(back.grid());
+    hider.insert(hidden.grid());
+    hider.resolve();
+    for (size_t i = 0; i < set.size(); ++i) {
+        const float *c = hider.color(i);
+        CHECK(c[0] == Approx(0.5f));  // red seen through half-opaque green
+        CHECK(c[1] == Approx(0.5f));
+        CHECK(c[2] == 0);             // behind the opaque red
+        CHECK(hider.alpha(i) == Approx(1));
+    }
+}
+
+TEST_CASE("matte objects cut holes: no colour, no alpha, but they hide what is behind") {
+    SampleSet set = samples(8, 8, 2);
+    Hider hider(HiderSettings{}, set);
+    Square back(0, 0, 8, 8, 5, Color(1, 0, 0));
+    Square hole(0, 0, 4, 8, 2);
+    MicroGrid g = hole.grid();
+    g.matte = true;
+    hider.insert(back.grid());
+    hider.insert(g);
+    hider.resolve();
+    for (size_t i = 0; i < set.size(); ++i) {
+        if (set.x[i] < 4) {
+            CHECK(hider.alpha(i) == 0);
+            CHECK(hider.color(i)[0] == 0);
+        } else {
+            CHECK(hider.alpha(i) == 1);
+        }
+    }
+}
+
+TEST_CASE("midpoint depth averages the two nearest opaque surfaces") {
+    SampleSet set = samples(4, 4, 1);
+    HiderSettings hs;
+    hs.depthFilter = DepthFilter::Midpoint;
+    Hider hider(hs, set);
+    Square a(0, 0, 4, 4, 2), b(0, 0, 4, 4, 6), c(0, 0, 4, 4, 9);
+    hider.insert(c.grid());
+    hider.insert(a.grid());
+    hider.insert(b.grid());
+    hider.resolve();
+    for (size_t i = 0; i < set.size(); ++i) CHECK(hider.depth(i) == 4);
+}
+
+TEST_CASE("bow-tie and zero-area micropolygons stay finite") {
+    SampleSet set = samples(8, 8, 4);
+    Hider hider(HiderSettings{}, set);
+    // Bow-tie: corners 10 and 11 swapped; zero area: all corners equal.
+    Square bow(1, 1, 7, 7, 3);
+    std::swap(bow.P[1], bow.P[3]);
+    Square zero(4, 4, 4, 4, 1);
+    hider.insert(bow.grid());
+    hider.insert(zero.grid());
+    hider.resolve();
+    for (size_t i = 0; i < set.size(); ++i) {
+        CHECK(std::isfinite(hider.alpha(i)));
+        CHECK(std::isfinite(hider.color(i)[0]));
+        CHECK((std::isinf(hider.depth(i)) || hider.depth(i) == 3));
+    }
+    // The bow-tie covers its two lobes: half the square.
+    CHECK(coverage(hider) == Approx(18).epsilon(0.05));
+}
+
+TEST_CASE("samples are stratified in each pixel and the same for the same seed") {
+    SampleSet a = samples(4, 4, 4, 9), b = samples(4, 4, 4, 9), c = samples(4, 4, 4, 10);
+    CHECK(a.x == b.x);
+    CHECK(a.y == b.y);
+    CHECK(a.x != c.x);
+    // Each 1/4 x 1/4 stratum of pixel (2, 1) holds exactly one sample.
+    std::vector<int> strata(16, 0);
+    size_t base = a.pixelIndex(2, 1) * 16;
+    for (int k = 0; k < 16; ++k) {
+        int sx = int((a.x[base + k] - 2) * 4), sy = int((a.y[base + k] - 1) * 4);
+        ++strata[sy * 4 + sx];
+    }
+    for (int s : strata) CHECK(s == 1);
+}

@@ -1,0 +1,98 @@
+#include <catch2/catch.hpp>
+
+#include "renderer/rib/lexer.h"
+#include "renderer/rib/parser.h"
+
+using namespace penumbra;
+
+namespace {
+
+std::vector<Token> lex(const std::string &text) {
+    Lexer lexer(text, "t.rib");
+    std::vector<Token> out;
+    for (Token t = lexer.next(); t.kind != Token::End; t = lexer.next()) out.push_back(t);
+    return out;
+}
+
+int errorLine(const std::string &text) {
+    try {
+        lex(text);
+    } catch (const RibError &e) {
+        return e.where().line;
+    }
+    return -1;
+}
+
+}  // namespace
+
+TEST_CASE("lexer reads numbers, strings, brackets and names with their lines") {
+    auto t = lex("Sphere 1 -1.5e1 .5 [2 3]\n# comment\n  \"a \\\"q\\\" b\" Name2");
+    REQUIRE(t.size() == 10);
+    CHECK(t[0].kind == Token::Name);
+    CHECK(t[0].text == "Sphere");
+    CHECK(t[1].number == 1);
+    CHECK(t[2].number == -15);
+    CHECK(t[3].number == 0.5);
+    CHECK(t[4].kind == Token::ArrayBegin);
+    CHECK(t[6].number == 3);
+    CHECK(t[7].kind == Token::ArrayEnd);
+    CHECK(t[8].kind == Token::String);
+    CHECK(t[8].text == "a \"q\" b");
+    CHECK(t[8].line == 3);
+    CHECK(t[9].text == "Name2");
+}
+
+TEST_CASE("lexer errors carry the line of the fault") {
+    CHECK(errorLine("Sphere 1\n\n\"open string") == 3);
+    CHECK(errorLine("Sphere 1\n1.2.3") == 2);
+    CHECK(errorLine("\n\nSphere 1e999") == 3);
+    CHECK(errorLine("Sphere\n\x01") == 2);
+    CHECK(errorLine("Sphere\n\xff\xfe") == 2);
+    CHECK(errorLine("Sphere 1 -1 1 360") == -1);
+}
+
+TEST_CASE("parser groups arguments into requests and rejects broken arrays") {
+    std::vector<Request> reqs;
+    RibParser parser([&](const Request &r) { reqs.push_back(r); });
+    parser.parseText("Format 64 48 1\nSurface \"plastic\" \"Ks\" [0.5]\nColor [1 0 0]", "p.rib");
+    REQUIRE(reqs.size() == 3);
+    CHECK(reqs[0].name == "Format");
+    CHECK(reqs[0].args.size() == 3);
+    CHECK(reqs[1].args[2].kind == RibValue::NumberArray);
+    CHECK(reqs[2].where.line == 3);
+    CHECK(reqs[2].where.file == "p.rib");
+
+    auto lineOf = [](const std::string &text) {
+        RibParser p([](const Request &) {});
+        try {
+            p.parseText(text, "p.rib");
+        } catch (const RibError &e) {
+            return e.where().line;
+        }
+        return -1;
+    };
+    CHECK(lineOf("Color [1 0 0\nSphere 1 -1 1 360") == 1);  // unterminated array
+    CHECK(lineOf("Color\n]") == 2);                          // unbalanced bracket
+    CHECK(lineOf("\n[1 2]") == 2);                           // value without a request
+    CHECK(lineOf("Color [1 \"a\"]") == 1);                   // mixed array
+}
+
+TEST_CASE("ReadArchive: missing and recursive archives are errors, gzip is read") {
+    RibParser parser([](const Request &) {});
+    CHECK_THROWS_AS(parser.readArchive("does-not-exist.rib", {"x.rib", 4}, {}), RibError);
+    std::string dir = std::string(PENUMBRA_SOURCE_DIR) + "/tests/data";
+    int count = 0;
+    RibParser counting([&](const Request &r) { count += r.name == "Sphere"; });
+    counting.parseFile(dir + "/gzipped.rib.gz");
+    CHECK(count == 1);
+    RibParser recursive([&](const Request &r) {
+        if (r.name == "ReadArchive") recursive.readArchive(r.args[0].strings[0], r.where, {});
+    });
+    try {
+        recursive.parseFile(dir + "/recursive.rib");
+        FAIL("recursion not detected");
+    } catch (const RibError &e) {
+        CHECK(std::string(e.what()).find("recursive") != std::string::npos);
+        CHECK(e.where().line == 2);
+    }
+}

@@ -1,0 +1,89 @@
+// Whole-frame tests: analytic coverage, crack-free dicing, dicing rates, determinism.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+#include "helpers.h"
+
+using namespace penumbra;
+
+TEST_CASE("an orthographic disk covers pi r^2 pixels within 0.2% at 4x4 samples") {
+    std::string rib = test::orthoHeader(128, 128, 4) +
+                      "WorldBegin\nSurface \"constant\"\nTranslate 64 64 5\n"
+                      "Disk 0 40 360\nWorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    double area = test::channelSum(*r.film, 3);
+    CHECK(area == Approx(Pi * 40 * 40).epsilon(0.002));
+    // Moved by a quarter pixel and rendered with another filter, still the same area.
+    std::string moved = test::orthoHeader(128, 128, 4, "gaussian 2 2") +
+                        "WorldBegin\nSurface \"constant\"\nTranslate 64.25 63.6 5\n"
+                        "Disk 0 40 360\nWorldEnd\n";
+    CHECK(test::channelSum(*test::renderRib(moved).film, 3) == Approx(Pi * 40 * 40).epsilon(0.002));
+}
+
+TEST_CASE("a sphere split many times lets no background sample through") {
+    // Small grids force deep splitting; a red card behind would show in any crack.
+    for (const char *view : {"Projection \"perspective\" \"fov\" 40\n",
+                             "Projection \"orthographic\"\nScreenWindow -0.9 0.9 -0.9 0.9\n"}) {
+        INFO(view);
+        std::string rib = std::string("Format 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n") +
+                          view + "Option \"limits\" \"gridsize\" [16]\n"
+                          "WorldBegin\nSurface \"constant\"\nShadingRate 0.5\n"
+                          "AttributeBegin\nColor [1 0 0]\nTranslate 0 0 20\n"
+                          "Polygon \"P\" [-50 -50 0 50 -50 0 50 50 0 -50 50 0]\nAttributeEnd\n"
+                          "Color [1 1 1]\nTranslate 0 0 2.2\nRotate 33 1 1 0\nSphere 1 -1 1 360\nWorldEnd\n";
+        FrameResult r = test::renderRib(rib);
+        REQUIRE(r.stats.grids > 100);
+        // Pixels well inside the silhouette: green must be exactly 1 (white, no red).
+        int checked = 0;
+        for (int y = 0; y < 96; ++y)
+            for (int x = 0; x < 96; ++x) {
+                float dx = x + 0.5f - 48, dy = y + 0.5f - 48;
+                if (dx * dx + dy * dy > 30 * 30) continue;
+                ++checked;
+                REQUIRE(r.film->pixel(x, y)[1] == 1.0f);
+            }
+        CHECK(checked > 2000);
+    }
+}
+
+TEST_CASE("dicing follows the shading rate") {
+    auto count = [](float rate) {
+        std::string rib = test::orthoHeader(64, 64, 1) + "ShadingRate " + std::to_string(rate) +
+                          "\nWorldBegin\nPolygon \"P\" [0 0 1 64 0 1 64 64 1 0 64 1]\nWorldEnd\n";
+        return double(test::renderRib(rib).stats.micropolygons);
+    };
+    // One micropolygon per rate square pixels, give or take the rounding up at grid edges.
+    for (float rate : {1.0f, 4.0f, 16.0f}) {
+        double expected = 64.0 * 64.0 / rate;
+        double got = count(rate);
+        INFO("rate " << rate);
+        CHECK(got >= expected);
+        CHECK(got <= expected * 1.25);
+    }
+}
+
+TEST_CASE("the same seed gives a bit-identical image on 1 and 2 threads") {
+    std::string rib =
+        "Format 120 80 1\nPixelSamples 3 3\nProjection \"perspective\" \"fov\" 40\n"
+        "Option \"limits\" \"bucketsize\" [8 8]\nTranslate 0 0 5\nWorldBegin\n"
+        "LightSource \"distantlight\" 1 \"from\" [1 1 -1] \"to\" [0 0 0]\n"
+        "Surface \"plastic\"\nColor [1 0.5 0.2]\nSphere 1 -1 1 360\n"
+        "Translate 1 0.5 -1\nOpacity [0.5 0.5 0.5]\nSphere 0.6 -0.6 0.6 360\nWorldEnd\n";
+    FrameResult a = test::renderRib(rib, 1, 7), b = test::renderRib(rib, 2, 7),
+                c = test::renderRib(rib, 2, 8);
+    size_t n = size_t(a.film->width()) * a.film->height() * a.film->floatsPerPixel();
+    CHECK(std::memcmp(a.film->pixel(0, 0), b.film->pixel(0, 0), n * sizeof(float)) == 0);
+    CHECK(std::memcmp(a.film->pixel(0, 0), c.film->pixel(0, 0), n * sizeof(float)) != 0);
+}
+
+TEST_CASE("geometry crossing the eye plane keeps the ground under the camera") {
+    // A huge floor passing under the camera, with a near clip: the bottom of the frame is floor.
+    std::string rib =
+        "Format 64 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 60\nClipping 0.1 1000\n"
+        "Rotate 10 1 0 0\nWorldBegin\nSurface \"constant\"\n"
+        "Polygon \"P\" [-500 -1 -500  500 -1 -500  500 -1 500  -500 -1 500]\nWorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 47)[3] == Approx(1));
+    for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 0)[3] == 0);  // sky above the horizon
+}
