@@ -77,7 +77,7 @@ TEST_CASE("matte, metal, constant and defaultsurface formulas") {
     CHECK(shadeOne("matte", ParamList{}, {distant(Vec3(0, 0, 1))}).x == 0);
 }
 
-TEST_CASE("point light falls off with the square of distance; spotlight cuts off at its cone") {
+TEST_CASE("point light falls off with the square of distance, spotlight cuts off at its cone") {
     Diagnostics diag;
     TextureService textures(diag);
     Param from;

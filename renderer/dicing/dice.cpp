@@ -54,8 +54,11 @@ Grid Dicer::dice(const Piece &piece) const {
     int cv = lineRate(prim, piece.param(0.5f, 0), piece.param(0.5f, 1));
     Grid g;
     g.primitive = &prim;
-    g.nu = std::max({piece.edge[Bottom].rate(), piece.edge[Top].rate(), cu, 1});
-    g.nv = std::max({piece.edge[Left].rate(), piece.edge[Right].rate(), cv, 1});
+    // The centre lines count only where the interior bulges well beyond the edges.
+    int eu = std::max(piece.edge[Bottom].rate(), piece.edge[Top].rate());
+    int ev = std::max(piece.edge[Left].rate(), piece.edge[Right].rate());
+    g.nu = std::max({eu, cu > eu + eu / 2 ? cu : 0, 1});
+    g.nv = std::max({ev, cv > ev + ev / 2 ? cv : 0, 1});
     int nu = g.nu, nv = g.nv, n = g.vertexCount();
 
     std::vector<Vec2> uv(n);

@@ -18,43 +18,47 @@ PixelRect Film::sampleRect(const PixelRect &p) const {
 
 void Film::addBucket(const Hider &hider, const PixelRect &pixels) {
     const SampleSet &S = hider.samples();
-    const int N = S.perPixel;
     const int F = floatsPerPixel();
-    int mx = int(std::ceil(filter_.radiusX() - 0.5f)), my = int(std::ceil(filter_.radiusY() - 0.5f));
-    mx = std::max(mx, 0), my = std::max(my, 0);
-    std::vector<float> sum(F);
+    const int W = pixels.width(), H = pixels.height();
+    // Splat every sample into the bucket's pixels whose filter reaches it; each pixel sums its
+    // samples in the same order whatever the thread, so images do not depend on threads.
+    std::vector<float> sum(size_t(W) * H * F, 0.0f), wsum(size_t(W) * H, 0.0f),
+        zsum(size_t(W) * H, 0.0f), zw(size_t(W) * H, 0.0f);
+    const float rx = filter_.radiusX(), ry = filter_.radiusY();
+    const int A = layout_.aovFloats;
+    for (size_t s = 0; s < S.size(); ++s) {
+        float sx = S.x[s], sy = S.y[s];
+        int px0 = std::max(pixels.x0, int(std::ceil(sx - rx - 0.5f)));
+        int px1 = std::min(pixels.x1 - 1, int(std::floor(sx + rx - 0.5f)));
+        int py0 = std::max(pixels.y0, int(std::ceil(sy - ry - 0.5f)));
+        int py1 = std::min(pixels.y1 - 1, int(std::floor(sy + ry - 0.5f)));
+        if (px0 > px1 || py0 > py1) continue;
+        const float *c = hider.color(s);
+        const float a = hider.alpha(s), z = hider.depth(s);
+        const float *aov = hider.channels(s);
+        for (int py = py0; py <= py1; ++py)
+            for (int px = px0; px <= px1; ++px) {
+                float w = filter_.weight(sx - (px + 0.5f), sy - (py + 0.5f));
+                if (w == 0) continue;
+                size_t p = size_t(py - pixels.y0) * W + (px - pixels.x0);
+                float *out = &sum[p * F];
+                out[0] += w * c[0], out[1] += w * c[1], out[2] += w * c[2], out[3] += w * a;
+                for (int i = 0; i < A; ++i) out[5 + i] += w * aov[i];
+                wsum[p] += w;
+                if (!std::isinf(z)) {
+                    zsum[p] += w * z;
+                    zw[p] += w;
+                }
+            }
+    }
     for (int py = pixels.y0; py < pixels.y1; ++py)
         for (int px = pixels.x0; px < pixels.x1; ++px) {
-            std::fill(sum.begin(), sum.end(), 0.0f);
-            float wsum = 0, zw = 0, zsum = 0;
-            float cx = px + 0.5f, cy = py + 0.5f;
-            for (int qy = py - my; qy <= py + my; ++qy)
-                for (int qx = px - mx; qx <= px + mx; ++qx) {
-                    if (qx < S.rect.x0 || qx >= S.rect.x1 || qy < S.rect.y0 || qy >= S.rect.y1)
-                        continue;
-                    size_t base = S.pixelIndex(qx, qy) * N;
-                    for (int k = 0; k < N; ++k) {
-                        size_t s = base + k;
-                        float w = filter_.weight(S.x[s] - cx, S.y[s] - cy);
-                        if (w == 0) continue;
-                        const float *c = hider.color(s);
-                        sum[0] += w * c[0], sum[1] += w * c[1], sum[2] += w * c[2];
-                        sum[3] += w * hider.alpha(s);
-                        const float *a = hider.channels(s);
-                        for (int i = 0; i < layout_.aovFloats; ++i) sum[5 + i] += w * a[i];
-                        wsum += w;
-                        float z = hider.depth(s);
-                        if (!std::isinf(z)) {
-                            zsum += w * z;
-                            zw += w;
-                        }
-                    }
-                }
+            size_t p = size_t(py - pixels.y0) * W + (px - pixels.x0);
             float *out = &data_[(size_t(py) * xres_ + px) * F];
-            float inv = wsum != 0 ? 1 / wsum : 0;
-            for (int i = 0; i < F; ++i) out[i] = sum[i] * inv;
+            float inv = wsum[p] != 0 ? 1 / wsum[p] : 0;
+            for (int i = 0; i < F; ++i) out[i] = sum[p * F + i] * inv;
             // Depth averages only the samples that saw something; empty pixels stay infinite.
-            out[4] = zw != 0 ? zsum / zw : Infinity;
+            out[4] = zw[p] != 0 ? zsum[p] / zw[p] : Infinity;
         }
 }
 

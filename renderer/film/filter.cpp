@@ -54,9 +54,15 @@ float evaluateFilter(const PixelFilterSpec &spec, float x, float y) {
 }
 
 FilterTable::FilterTable(const PixelFilterSpec &spec)
-    : rx_(spec.xwidth / 2), ry_(spec.ywidth / 2), table_(Size * Size) {
+    : rx_(spec.xwidth / 2), ry_(spec.ywidth / 2), separable_(spec.name != "catmull-rom"),
+      table_(Size * Size), tableX_(Size), tableY_(Size) {
     scaleX_ = Size / (2 * rx_);
     scaleY_ = Size / (2 * ry_);
+    // Every RI filter but the radial Catmull-Rom is a product f(x) g(y), normalised at 0.
+    for (int i = 0; i < Size; ++i) {
+        tableX_[i] = evaluateFilter(spec, (i + 0.5f) / scaleX_ - rx_, 0);
+        tableY_[i] = evaluateFilter(spec, 0, (i + 0.5f) / scaleY_ - ry_);
+    }
     for (int j = 0; j < Size; ++j)
         for (int i = 0; i < Size; ++i) {
             float x = (i + 0.5f) / scaleX_ - rx_, y = (j + 0.5f) / scaleY_ - ry_;

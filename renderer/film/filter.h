@@ -20,14 +20,16 @@ public:
     float radiusY() const { return ry_; }
     float weight(float dx, float dy) const {
         float fx = (dx + rx_) * scaleX_, fy = (dy + ry_) * scaleY_;
-        if (fx < 0 || fy < 0 || fx >= Size || fy >= Size) return 0;
+        if (!(fx >= 0 && fy >= 0 && fx < Size && fy < Size)) return 0;
+        if (separable_) return tableX_[int(fx)] * tableY_[int(fy)];
         return table_[int(fy) * Size + int(fx)];
     }
 
 private:
     static constexpr int Size = 64;
     float rx_, ry_, scaleX_, scaleY_;
-    std::vector<float> table_;
+    bool separable_;
+    std::vector<float> table_, tableX_, tableY_;
 };
 
 }  // namespace penumbra

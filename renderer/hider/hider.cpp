@@ -93,7 +93,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                         g.Oi[idx[2]] == Color(1.0f) && g.Oi[idx[3]] == Color(1.0f);
 
     // The visible-surface test of one sample at its own time and lens position.
-    auto test = [&](size_t s) {
+    const bool earlyZ = opaque && secondZ_.empty();
+    auto test = [&](size_t s) __attribute__((always_inline)) {
+        // Hidden everywhere behind what this sample already holds: no test needed.
+        if (earlyZ && zmin >= opaqueZ_[s]) return;
         ++counters_.sampleTests;
         Vec3 v[4];
         if (Moving) {
@@ -234,10 +237,23 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             });
         }
     } else {
-        forPixels(box, [&](size_t base) {
-            for (int si = 0; si < N; ++si)
-                if (inside(box, base + si)) test(base + si);
-        });
+        // Static: samples are in image-stratum order, so test only the strata the bound touches.
+        const int nx = S.nx, ny = S.ny;
+        int px0 = x0, py0 = y0;
+        for (int py = py0; py <= y1; ++py) {
+            int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
+            int sy1 = std::clamp(int((box.hi.y - py) * ny), 0, ny - 1);
+            for (int px = px0; px <= x1; ++px) {
+                int sx0 = std::clamp(int((box.lo.x - px) * nx), 0, nx - 1);
+                int sx1 = std::clamp(int((box.hi.x - px) * nx), 0, nx - 1);
+                size_t base = S.pixelIndex(px, py) * N;
+                for (int sy = sy0; sy <= sy1; ++sy)
+                    for (int sx = sx0; sx <= sx1; ++sx) {
+                        size_t s = base + sy * nx + sx;
+                        if (inside(box, s)) test(s);
+                    }
+            }
+        }
     }
 }
 

@@ -25,6 +25,9 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     size_t total = size_t(rect.width()) * rect.height() * N;
     out.rect = rect;
     out.perPixel = N;
+    out.nx = s.nx;
+    out.ny = s.ny;
+    out.timeOrdered = s.motion;
     out.shutterOpen = s.shutterOpen;
     out.shutterClose = s.shutterClose;
     out.x.resize(total), out.y.resize(total), out.time.resize(total);
@@ -60,8 +63,9 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
             size_t base = out.pixelIndex(px, py) * N;
             for (int i = 0; i < N; ++i) {
                 int sx = i % s.nx, sy = i / s.nx;
-                // Stored at the index of its time stratum: time-sorted within the pixel.
-                size_t k = base + timeStratum[i];
+                // Stored at the index of its time stratum when times matter, else of its image
+                // stratum.
+                size_t k = base + (s.motion ? timeStratum[i] : i);
                 out.x[k] = px + (sx + jitter()) / s.nx;
                 out.y[k] = py + (sy + jitter()) / s.ny;
                 float tj = jitter();

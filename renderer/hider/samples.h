@@ -21,11 +21,14 @@ struct SampleSettings {
     int perPixel() const { return nx * ny; }
 };
 
-// Samples for a rectangle of pixels; within each pixel, samples are ordered by time stratum,
-// so a time interval of the shutter is a contiguous run of sample indices.
+// Samples for a rectangle of pixels. Within each pixel, samples are ordered by time stratum
+// when the shutter is open (a time interval of the shutter is then a run of indices), else by
+// image stratum, row by row (a bound then maps to a block of strata).
 struct SampleSet {
     PixelRect rect;
     int perPixel = 0;
+    int nx = 1, ny = 1;
+    bool timeOrdered = false;
     float shutterOpen = 0, shutterClose = 0;
     std::vector<float> x, y, time, lensU, lensV;
     // Per pixel, the sample holding each lens stratum; and each stratum's lens-space bound, so
