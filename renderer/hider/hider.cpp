@@ -237,7 +237,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             });
         }
     } else {
-        // Static: samples are in image-stratum order, so test only the strata the bound touches.
+        // Static: test only the image strata the bound touches.
         const int nx = S.nx, ny = S.ny;
         int px0 = x0, py0 = y0;
         for (int py = py0; py <= y1; ++py) {
@@ -249,7 +249,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 size_t base = S.pixelIndex(px, py) * N;
                 for (int sy = sy0; sy <= sy1; ++sy)
                     for (int sx = sx0; sx <= sx1; ++sx) {
-                        size_t s = base + sy * nx + sx;
+                        size_t stratum = base + sy * nx + sx;
+                        size_t s = S.timeOrdered ? base + S.imageOrder[stratum] : stratum;
                         if (inside(box, s)) test(s);
                     }
             }

@@ -35,6 +35,7 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     std::vector<int> timeStratum(N), lensStratum(N);
     out.lensOrder.assign(s.lens ? total : 0, 0);
     out.lensStratum.assign(s.lens ? total : 0, 0);
+    out.imageOrder.assign(s.motion ? total : 0, 0);
     out.lensStratumBounds.assign(s.lens ? N : 0, Bounds2f{});
     // The concentric map is a homeomorphism: a cell's image is bounded by its boundary's image.
     for (int k = 0; k < (s.lens ? N : 0); ++k) {
@@ -66,6 +67,7 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                 // Stored at the index of its time stratum when times matter, else of its image
                 // stratum.
                 size_t k = base + (s.motion ? timeStratum[i] : i);
+                if (s.motion) out.imageOrder[base + i] = uint16_t(timeStratum[i]);
                 out.x[k] = px + (sx + jitter()) / s.nx;
                 out.y[k] = py + (sy + jitter()) / s.ny;
                 float tj = jitter();

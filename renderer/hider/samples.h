@@ -35,6 +35,8 @@ struct SampleSet {
     // the hider can bound a defocused micropolygon per stratum.
     std::vector<uint32_t> lensOrder;
     std::vector<uint16_t> lensStratum;  // per sample: which lens stratum it holds
+    // With time order: per pixel, the sample in each image stratum (row by row).
+    std::vector<uint16_t> imageOrder;
     std::vector<Bounds2f> lensStratumBounds;
     size_t pixelIndex(int px, int py) const {
         return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
