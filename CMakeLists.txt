@@ -65,3 +65,7 @@ if(BUILD_TESTING AND EXISTS "${PENUMBRA_CORPUS}")
     set_tests_properties("corpus:${rib}" PROPERTIES TIMEOUT 120)
   endforeach()
 endif()
+
+# tools/convergence: the samplers' error against N on motion and defocus (README table).
+add_executable(penumbra_convergence tools/convergence.cpp)
+target_link_libraries(penumbra_convergence PRIVATE penumbra_core)

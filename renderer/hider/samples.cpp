@@ -2,9 +2,15 @@
 
 #include <numeric>
 
+#include "renderer/hider/sobol.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
+
+bool sobolSupports(int nx, int ny) {
+    auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
+    return pow2(nx) && pow2(ny) && nx * ny <= 4096;
+}
 
 Vec2 concentricDisk(float u, float v) {
     float a = 2 * u - 1, b = 2 * v - 1;
@@ -49,34 +55,66 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
         b.lo -= Vec2(0.01f), b.hi += Vec2(0.01f);
     }
     float duration = s.shutterClose - s.shutterOpen;
+    bool sobol = s.sampler == SamplerKind::Sobol && sobolSupports(s.nx, s.ny);
+    int bits = 0;
+    while ((1 << bits) < N) ++bits;
+    // Per sample, in generation order: unit-square values and the strata they fall in.
+    std::vector<Vec2> image(N), lens(N);
+    std::vector<float> times(N);
+    std::vector<int> imageCell(N);
     for (int py = rect.y0; py < rect.y1; ++py)
         for (int px = rect.x0; px < rect.x1; ++px) {
-            Rng rng(hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)), uint64_t(uint32_t(py)),
-                               s.seed));
+            uint64_t pixelSeed = hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)),
+                                            uint64_t(uint32_t(py)), s.seed);
+            Rng rng(pixelSeed);
             auto jitter = [&]() { return s.jitter ? rng.uniform() : 0.5f; };
-            // Independent permutations: time stratum and lens stratum of image stratum i.
-            std::iota(timeStratum.begin(), timeStratum.end(), 0);
-            std::iota(lensStratum.begin(), lensStratum.end(), 0);
-            for (int i = N - 1; i > 0; --i) {
-                std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
-                std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+            if (sobol) {
+                uint32_t h[6];
+                for (int d = 0; d < 6; ++d) h[d] = uint32_t(hashValues(pixelSeed, uint64_t(d + 1)));
+                for (int i = 0; i < N; ++i) {
+                    image[i] = Vec2(bitsToFloat(owenScramble(sobolBits(i, 0), h[0])),
+                                    bitsToFloat(owenScramble(sobolBits(i, 1), h[1])));
+                    times[i] = bitsToFloat(owenScramble(sobolBits(i, 2), h[2]));
+                    // The lens pairs with a shuffled index: its own (0,2) set, decorrelated.
+                    uint32_t j = bits ? owenScramble(uint32_t(i) << (32 - bits), h[3]) >> (32 - bits) : 0;
+                    lens[i] = Vec2(bitsToFloat(owenScramble(sobolBits(j, 0), h[4])),
+                                   bitsToFloat(owenScramble(sobolBits(j, 1), h[5])));
+                }
+                for (int i = 0; i < N; ++i) {
+                    imageCell[i] = std::min(int(image[i].y * s.ny), s.ny - 1) * s.nx +
+                                   std::min(int(image[i].x * s.nx), s.nx - 1);
+                    timeStratum[i] = std::min(int(times[i] * N), N - 1);
+                    lensStratum[i] = std::min(int(lens[i].y * s.ny), s.ny - 1) * s.nx +
+                                     std::min(int(lens[i].x * s.nx), s.nx - 1);
+                }
+            } else {
+                // Independent permutations: time stratum and lens stratum of image stratum i.
+                std::iota(timeStratum.begin(), timeStratum.end(), 0);
+                std::iota(lensStratum.begin(), lensStratum.end(), 0);
+                for (int i = N - 1; i > 0; --i) {
+                    std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
+                    std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+                }
+                for (int i = 0; i < N; ++i) {
+                    int sx = i % s.nx, sy = i / s.nx;
+                    imageCell[i] = i;
+                    image[i] = Vec2((sx + jitter()) / s.nx, (sy + jitter()) / s.ny);
+                    times[i] = (timeStratum[i] + jitter()) / N;
+                    int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
+                    lens[i] = Vec2((lx + jitter()) / s.nx, (ly + jitter()) / s.ny);
+                }
             }
             size_t base = out.pixelIndex(px, py) * N;
             for (int i = 0; i < N; ++i) {
-                int sx = i % s.nx, sy = i / s.nx;
                 // Stored at the index of its time stratum when times matter, else of its image
                 // stratum.
-                size_t k = base + (s.motion ? timeStratum[i] : i);
-                if (s.motion) out.imageOrder[base + i] = uint16_t(timeStratum[i]);
-                out.x[k] = px + (sx + jitter()) / s.nx;
-                out.y[k] = py + (sy + jitter()) / s.ny;
-                float tj = jitter();
-                out.time[k] = s.motion ? s.shutterOpen + duration * (timeStratum[i] + tj) / N
-                                       : s.shutterOpen;
+                size_t k = base + (s.motion ? timeStratum[i] : imageCell[i]);
+                if (s.motion) out.imageOrder[base + imageCell[i]] = uint16_t(timeStratum[i]);
+                out.x[k] = px + image[i].x;
+                out.y[k] = py + image[i].y;
+                out.time[k] = s.motion ? s.shutterOpen + duration * times[i] : s.shutterOpen;
                 if (s.lens) {
-                    int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
-                    float lu = (lx + jitter()) / s.nx, lv = (ly + jitter()) / s.ny;
-                    Vec2 d = concentricDisk(lu, lv);
+                    Vec2 d = concentricDisk(lens[i].x, lens[i].y);
                     out.lensU[k] = d.x;
                     out.lensV[k] = d.y;
                     out.lensOrder[base + lensStratum[i]] = uint32_t(k);

@@ -10,7 +10,13 @@
 
 namespace penumbra {
 
+enum class SamplerKind {
+    Stratified,  // jittered strata, independently shuffled per pixel (the default)
+    Sobol,       // Owen-scrambled Sobol: (x, y, t) jointly, the lens from a shuffled 2D set
+};
+
 struct SampleSettings {
+    SamplerKind sampler = SamplerKind::Stratified;
     int nx = 2, ny = 2;
     bool jitter = true;
     bool motion = false;  // sample times in [shutterOpen, shutterClose]
@@ -45,6 +51,8 @@ struct SampleSet {
 };
 
 void generateSamples(const SampleSettings &settings, const PixelRect &rect, SampleSet &out);
+// Sobol keeps one sample per image, time and lens stratum only for powers of two.
+bool sobolSupports(int nx, int ny);
 
 // Shirley and Chiu's concentric map of the unit square to the unit disk (area-preserving).
 Vec2 concentricDisk(float u, float v);

@@ -143,6 +143,13 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
 
     // 3. Buckets in parallel; each pixel's samples come from its own seed.
     SampleSettings sampling;
+    if (options.sampler == "sobol") {
+        if (sobolSupports(options.pixelSamplesX, options.pixelSamplesY))
+            sampling.sampler = SamplerKind::Sobol;
+        else
+            diagnostics.warningOnce("sobol", "the sobol sampler needs PixelSamples in powers of two; "
+                                             "using stratified samples");
+    }
     sampling.nx = options.pixelSamplesX;
     sampling.ny = options.pixelSamplesY;
     sampling.jitter = options.jitter;

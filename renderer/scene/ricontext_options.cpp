@@ -177,6 +177,9 @@ bool RiContext::handleOptions(const Request &req) {
         else if (!df.empty())
             throw RibError(req.where, "Hider: unknown depthfilter \"" + df + "\"");
         o.sampler = p.getString("sampler", o.sampler);
+        if (o.sampler != "stratified" && o.sampler != "sobol")
+            throw RibError(req.where, "Hider: unknown sampler \"" + o.sampler +
+                                          "\" (stratified or sobol)");
         return true;
     }
     if (n == "DepthOfField") {

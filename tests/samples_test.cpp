@@ -1,0 +1,94 @@
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "renderer/hider/samples.h"
+#include "renderer/hider/sobol.h"
+
+using namespace penumbra;
+
+namespace {
+
+SampleSet make(SamplerKind kind, int n, bool motion, bool lens, uint64_t seed = 1) {
+    SampleSettings s;
+    s.sampler = kind;
+    s.nx = s.ny = n;
+    s.motion = motion;
+    s.shutterClose = motion ? 1 : 0;
+    s.lens = lens;
+    s.seed = seed;
+    SampleSet set;
+    generateSamples(s, PixelRect{0, 0, 6, 5}, set);
+    return set;
+}
+
+}  // namespace
+
+TEST_CASE("every sampler puts one sample in each image, time and lens stratum of a pixel") {
+    for (SamplerKind kind : {SamplerKind::Stratified, SamplerKind::Sobol}) {
+        SampleSet S = make(kind, 4, true, true);
+        const int N = 16;
+        for (int p = 0; p < 30; ++p) {
+            std::set<int> image, time, lens;
+            for (int k = 0; k < N; ++k) {
+                size_t s = size_t(p) * N + k;
+                int px = p % 6, py = p / 6;
+                image.insert(int((S.y[s] - py) * 4) * 4 + int((S.x[s] - px) * 4));
+                time.insert(int(S.time[s] * N));
+                CHECK(int(S.time[s] * N) == k);  // time-ordered within the pixel
+                CHECK(S.lensU[s] * S.lensU[s] + S.lensV[s] * S.lensV[s] <= 1.0001f);
+                lens.insert(S.lensStratum[s]);
+                CHECK(S.lensOrder[size_t(p) * N + S.lensStratum[s]] == s);
+                // The stratum's bound holds the sample's lens position.
+                const Bounds2f &b = S.lensStratumBounds[S.lensStratum[s]];
+                CHECK(S.lensU[s] >= b.lo.x);
+                CHECK(S.lensU[s] <= b.hi.x);
+            }
+            CHECK(image.size() == N);
+            CHECK(time.size() == N);
+            CHECK(lens.size() == N);
+        }
+    }
+}
+
+TEST_CASE("times are not tied to sub-pixel rows or columns") {
+    // Over many pixels, the time of the sample in a given image stratum is spread over the
+    // whole shutter, for both samplers.
+    for (SamplerKind kind : {SamplerKind::Stratified, SamplerKind::Sobol}) {
+        SampleSettings s;
+        s.sampler = kind;
+        s.nx = s.ny = 4;
+        s.motion = true;
+        s.shutterClose = 1;
+        SampleSet S;
+        generateSamples(s, PixelRect{0, 0, 40, 40}, S);
+        double sum = 0, sum2 = 0;
+        int n = 0;
+        for (size_t p = 0; p < 1600; ++p) {
+            size_t s0 = p * 16 + S.imageOrder[p * 16 + 0];  // image stratum (0, 0)
+            sum += S.time[s0];
+            sum2 += S.time[s0] * S.time[s0];
+            ++n;
+        }
+        double mean = sum / n, var = sum2 / n - mean * mean;
+        CHECK(mean == Approx(0.5).margin(0.03));
+        CHECK(var == Approx(1.0 / 12).margin(0.01));
+    }
+}
+
+TEST_CASE("Sobol points: the first two dimensions form a (0,2)-sequence; scrambling keeps it") {
+    for (uint32_t seed : {0u, 12345u}) {
+        std::set<int> cells;
+        for (uint32_t i = 0; i < 64; ++i) {
+            float x = bitsToFloat(owenScramble(sobolBits(i, 0), seed));
+            float y = bitsToFloat(owenScramble(sobolBits(i, 1), seed * 7 + 1));
+            cells.insert(int(y * 8) * 8 + int(x * 8));
+        }
+        CHECK(cells.size() == 64);
+        std::set<int> strata;
+        for (uint32_t i = 0; i < 64; ++i) strata.insert(int(bitsToFloat(owenScramble(sobolBits(i, 2), seed)) * 64));
+        CHECK(strata.size() == 64);
+    }
+    CHECK_FALSE(sobolSupports(3, 3));
+    CHECK(sobolSupports(4, 2));
+}
