@@ -23,17 +23,29 @@ bool Dicer::bound(Piece &piece) const {
             uv[n++] = piece.param(float(i) / BoundSamples, float(j) / BoundSamples);
     Vec3 P[(BoundSamples + 1) * (BoundSamples + 1)];
     Bounds3f box;
+    // The least, over keys, of each key's nearest depth: is the piece wholly in front at some key?
+    float frontMost = -Infinity, worst = Infinity;
     for (size_t key = 0; key < prim.times.size(); ++key) {
         prim.positions(int(key), n, uv, P);
-        for (int i = 0; i < n; ++i) box.extend(P[i]);
+        float minZ = Infinity;
+        for (int i = 0; i < n; ++i) {
+            box.extend(P[i]);
+            minZ = std::min(minZ, P[i].z);
+        }
+        frontMost = std::max(frontMost, minZ);
+        worst = std::min(worst, minZ);
     }
     if (!isFinite(box.lo) || !isFinite(box.hi)) return false;
     // Curved surfaces bulge between samples; flat ones do not.
+    float padding = 0;
     if (!prim.shapes[0]->isPlanar()) {
-        Vec3 pad(0.05f * glm::length(box.diagonal()));
-        box.lo -= pad;
-        box.hi += pad;
+        padding = 0.05f * glm::length(box.diagonal());
+        box.lo -= Vec3(padding);
+        box.hi += Vec3(padding);
     }
+    piece.frontMostZ = frontMost - padding;
+    piece.crossesEye = prim.isMoving() && worst - padding < eyeEpsilon(camera_) &&
+                       piece.frontMostZ >= eyeEpsilon(camera_);
     piece.minZ = box.lo.z;
     piece.maxZ = box.hi.z;
     if (box.hi.z < camera_.nearClip || box.lo.z > camera_.farClip) return false;
@@ -62,6 +74,11 @@ bool Dicer::bound(Piece &piece) const {
             outside([&](const Vec3 &p) { return p.y < p.z * (B - slope) - lens; }) ||
             outside([&](const Vec3 &p) { return p.y > p.z * (T + slope) + lens; }))
             return false;
+    }
+    if (piece.crossesEye) {
+        // In front at some key, behind the eye at another: reaches anywhere on the screen.
+        piece.rasterBound = Bounds2f{Vec2(-1e30f), Vec2(1e30f)};
+        return true;
     }
     if (box.lo.z < eyeEpsilon(camera_) && camera_.projection == ProjectionKind::Perspective)
         return true;  // straddles the eye plane: no raster bound yet
@@ -96,15 +113,36 @@ int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
     for (int i = 0; i <= EdgeSamples; ++i) uv[i] = a + (b - a) * (float(i) / EdgeSamples);
     uv[EdgeSamples] = b;
     Vec3 P[EdgeSamples + 1];
-    prim.positions(0, EdgeSamples + 1, uv, P);
     float eps = eyeEpsilon(camera_);
+    bool perspective = camera_.projection == ProjectionKind::Perspective;
+    // The longest raster length over the keys where the whole line is in front of the eye (one
+    // key when static): still a function of the line alone. A moving line that passes behind
+    // the eye keeps its full rate, so what reaches the near plane stays finely diced.
+    int measured = 0;
+    bool passesEye = false;
     float length = 0;
-    Vec3 r0[EdgeSamples + 1];
-    for (int i = 0; i <= EdgeSamples; ++i) {
-        if (camera_.projection == ProjectionKind::Perspective && P[i].z < eps) return -1;
-        r0[i] = camera_.rasterFromCamera(P[i]);
-        if (i > 0) length += glm::length(Vec2(r0[i] - r0[i - 1]));
+    Vec3 r0[EdgeSamples + 1] = {};
+    for (size_t k = 0; k < prim.times.size(); ++k) {
+        prim.positions(int(k), EdgeSamples + 1, uv, P);
+        bool front = true;
+        for (int i = 0; i <= EdgeSamples && front; ++i) front = !perspective || P[i].z >= eps;
+        if (!front) {
+            passesEye = true;
+            continue;
+        }
+        Vec3 r[EdgeSamples + 1];
+        float l = 0;
+        for (int i = 0; i <= EdgeSamples; ++i) {
+            r[i] = camera_.rasterFromCamera(P[i]);
+            if (i > 0) l += glm::length(Vec2(r[i] - r[i - 1]));
+        }
+        if (measured == 0 || l > length) {
+            length = l;
+            std::copy(r, r + EdgeSamples + 1, r0);
+        }
+        ++measured;
     }
+    if (measured == 0) return -1;
     // Blur in pixels at the least blurred point of the line: circle of confusion, motion path.
     const Attributes &attr = *prim.attributes;
     float blur = Infinity;
@@ -114,14 +152,15 @@ int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
         for (int i = 0; i <= EdgeSamples; ++i)
             blur = std::min(blur, attr.focusFactor * 2 * std::abs(camera_.cocRadiusX(P[i].z)));
     }
-    if (settings_.motion && prim.isMoving() && attr.motionFactor > 0) {
+    if (settings_.motion && prim.isMoving() && attr.motionFactor > 0 && !passesEye) {
         float travel[EdgeSamples + 1] = {};
         Vec3 prev[EdgeSamples + 1], cur[EdgeSamples + 1];
-        std::copy(r0, r0 + EdgeSamples + 1, prev);
+        prim.positions(0, EdgeSamples + 1, uv, P);
+        for (int i = 0; i <= EdgeSamples; ++i) prev[i] = camera_.rasterFromCamera(P[i]);
         for (size_t key = 1; key < prim.times.size(); ++key) {
             prim.positions(int(key), EdgeSamples + 1, uv, P);
             for (int i = 0; i <= EdgeSamples; ++i) {
-                cur[i] = P[i].z > eps ? camera_.rasterFromCamera(P[i]) : prev[i];
+                cur[i] = camera_.rasterFromCamera(P[i]);
                 travel[i] += glm::length(Vec2(cur[i] - prev[i]));
                 prev[i] = cur[i];
             }
@@ -133,9 +172,22 @@ int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
     }
     // Up to 4 pixels of blur keep the shading rate; beyond, micropolygons grow with the blur.
     float coarsen = blurred && std::isfinite(blur) ? std::max(1.0f, blur / 4) : 1.0f;
-    float rate = std::sqrt(std::max(attr.shadingRate, 1e-4f)) * coarsen;
-    double segments = std::ceil(double(length) / rate);
-    if (!std::isfinite(segments)) return -1;
+    float rate = std::sqrt(std::max(attr.shadingRate, 1e-4f));
+    double full = std::ceil(double(length) / rate);
+    if (!std::isfinite(full)) return -1;
+    double segments = std::ceil(double(length) / (rate * coarsen));
+    if (coarsen > 1) {
+        // Coarsening must not flatten a curved edge: keep up to 16 segments where the line
+        // bends away from its chord (a 16-gon keeps 97% of a circle's area).
+        Vec2 a2(r0[0]), b2(r0[EdgeSamples]);
+        Vec2 chord = b2 - a2;
+        float cl = glm::length(chord), bend = 0;
+        for (int i = 1; i < EdgeSamples; ++i) {
+            Vec2 d = Vec2(r0[i]) - a2;
+            bend = std::max(bend, cl > 0 ? std::abs(d.x * chord.y - d.y * chord.x) / cl : glm::length(d));
+        }
+        if (bend > 0.25f) segments = std::max(segments, std::min(full, 16.0));
+    }
     return int(std::clamp(segments, 1.0, 1e8));
 }
 
@@ -159,8 +211,11 @@ Dicer::Verdict Dicer::classify(Piece &piece) const {
     const Primitive &prim = *piece.primitive;
     // Every piece settles its edges, even one that eye-splits, so neighbours split them alike.
     for (Edge &e : piece.edge) finalizeEdge(prim, e);
-    if (camera_.projection == ProjectionKind::Perspective && piece.minZ < eyeEpsilon(camera_))
-        return Verdict::EyeSplit;
+    // Eye-split only what cannot be projected at any key; a piece in front at some key and
+    // behind at another is clipped per sample by the hider.
+    bool projectable = camera_.projection != ProjectionKind::Perspective ||
+                       piece.minZ >= eyeEpsilon(camera_) || piece.crossesEye;
+    if (!projectable) return Verdict::EyeSplit;
     for (const Edge &e : piece.edge)
         if (!e.isFinal) return Verdict::Split;
     // The interior can be larger than the edges show (a bulge): check the centre lines too.

@@ -35,6 +35,8 @@ struct Piece {
     int eyeSplits = 0, depth = 0;
     Bounds2f rasterBound;  // over motion and lens, before filter margins
     float minZ = 0, maxZ = 0;
+    float frontMostZ = 0;     // over keys, the largest nearest depth
+    bool crossesEye = false;  // in front at some key, behind the eye at another
     int index = 0;  // order within the primitive, for deterministic traversal
 
     Vec2 param(float s, float t) const {

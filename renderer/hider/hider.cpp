@@ -56,17 +56,46 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     const SampleSet &S = samples_;
     const int N = S.perPixel;
 
+    // Moving grids from the renderer come with camera-space keys: positions are interpolated
+    // there and projected per sample, which is exact (raster-space lerp is not, for motion in
+    // depth), and lets a micropolygon cross the eye plane during the shutter.
+    const bool cam = Moving && !g.cameraPositions.empty();
+    const float eyeEps = settings_.projection.eyeEpsilon;
+    // Raster position of vertex c between keys k and k1; false when it is behind the eye.
+    auto at = [&](int c, int k, int k1, float f, Vec3 *out) __attribute__((always_inline)) {
+        if (cam) {
+            Vec3 p = lerp(g.cameraPositions[k][idx[c]], g.cameraPositions[k1][idx[c]], f);
+            if (p.z < eyeEps) return false;
+            *out = settings_.projection(p);
+            return true;
+        }
+        *out = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
+        return true;
+    };
+
     // Bound over all keys.
     Bounds2f box;
     float zmin = Infinity, zmax = -Infinity;
+    bool unbounded = false;
     for (int k = 0; k < (Moving ? keys : 1); ++k)
         for (int c = 0; c < 4; ++c) {
-            const Vec3 &p = g.positions[k][idx[c]];
+            Vec3 p;
+            if (!at(c, k, k, 0, &p)) {
+                unbounded = true;
+                zmin = std::min(zmin, g.cameraPositions[k][idx[c]].z);
+                zmax = std::max(zmax, g.cameraPositions[k][idx[c]].z);
+                continue;
+            }
             box.extend(Vec2(p.x, p.y));
             zmin = std::min(zmin, p.z);
             zmax = std::max(zmax, p.z);
         }
     if (zmax < settings_.nearClip || zmin > settings_.farClip) return;
+    if (unbounded) {
+        // Behind the eye at some key: its raster path has no bound; it may reach any sample.
+        box = Bounds2f{Vec2(float(S.rect.x0), float(S.rect.y0)), Vec2(float(S.rect.x1), float(S.rect.y1))};
+        zmin = std::max(zmin, eyeEps);
+    }
 
     // The lens shifts a vertex by lens * lensScale * w with w = 1/focaldistance - 1/z, which is
     // monotonic in z: its range over the micropolygon comes from the depth range.
@@ -88,7 +117,6 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     if (x0 > x1 || y0 > y1) return;
     ++counters_.micropolygons;
 
-    float *values = scratch_.data();
     const bool opaque = g.Oi[idx[0]] == Color(1.0f) && g.Oi[idx[1]] == Color(1.0f) &&
                         g.Oi[idx[2]] == Color(1.0f) && g.Oi[idx[3]] == Color(1.0f);
 
@@ -104,8 +132,9 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             float f;
             findKey(g.keyTimes, S.time[s], &k, &f);
             int k1 = std::min(k + 1, keys - 1);
+            // A vertex behind the eye at this time: the micropolygon is clipped for this sample.
             for (int c = 0; c < 4; ++c)
-                v[c] = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
+                if (!at(c, k, k1, f, &v[c])) return;
         } else {
             for (int c = 0; c < 4; ++c) v[c] = g.positions[0][idx[c]];
         }
@@ -126,28 +155,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         float z = lerp(lerp(v[0].z, v[1].z, uv.x), lerp(v[2].z, v[3].z, uv.x), uv.y);
         if (!(z >= settings_.nearClip && z <= settings_.farClip)) return;
         if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) return;
-        ++counters_.sampleHits;
-        if (g.smooth) {
-            auto bilerp = [&](const Color &a, const Color &b, const Color &c, const Color &d) {
-                return lerp(lerp(a, b, uv.x), lerp(c, d, uv.x), uv.y);
-            };
-            Color ci = bilerp(g.Ci[idx[0]], g.Ci[idx[1]], g.Ci[idx[2]], g.Ci[idx[3]]);
-            Color oi = bilerp(g.Oi[idx[0]], g.Oi[idx[1]], g.Oi[idx[2]], g.Oi[idx[3]]);
-            values[0] = ci.x, values[1] = ci.y, values[2] = ci.z;
-            values[3] = oi.x, values[4] = oi.y, values[5] = oi.z;
-            for (int c = 0; c < channels_; ++c) {
-                const float *ch = g.channels;
-                values[6 + c] = lerp(lerp(ch[idx[0] * channels_ + c], ch[idx[1] * channels_ + c], uv.x),
-                                     lerp(ch[idx[2] * channels_ + c], ch[idx[3] * channels_ + c], uv.x),
-                                     uv.y);
-            }
-        } else {
-            int v0 = idx[0];
-            values[0] = g.Ci[v0].x, values[1] = g.Ci[v0].y, values[2] = g.Ci[v0].z;
-            values[3] = g.Oi[v0].x, values[4] = g.Oi[v0].y, values[5] = g.Oi[v0].z;
-            for (int c = 0; c < channels_; ++c) values[6 + c] = g.channels[v0 * channels_ + c];
-        }
-        store(s, z, values, opaque, g.matte);
+        hit(g, idx, uv, z, s, opaque);
     };
     auto inside = [&](const Bounds2f &b, size_t s) {
         return S.x[s] >= b.lo.x && S.x[s] <= b.hi.x && S.y[s] >= b.lo.y && S.y[s] <= b.hi.y;
@@ -200,21 +208,26 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             if (intervals > 1) {
                 // Positions at the interval's ends and at any key inside (piecewise linear).
                 float ta = S.shutterOpen + dur * s0 / N, tb = S.shutterOpen + dur * s1 / N;
+                // Between keys a vertex moves on a line in camera space, so on a line in raster
+                // space too: its ends (and any key inside) bound the interval.
                 b = Bounds2f{};
+                bool open = false;
                 auto addTime = [&](float t) {
                     int k;
                     float f;
                     findKey(g.keyTimes, t, &k, &f);
                     int k1 = std::min(k + 1, keys - 1);
                     for (int c = 0; c < 4; ++c) {
-                        Vec3 p = lerp(g.positions[k][idx[c]], g.positions[k1][idx[c]], f);
-                        b.extend(Vec2(p.x, p.y));
+                        Vec3 p;
+                        if (at(c, k, k1, f, &p)) b.extend(Vec2(p.x, p.y));
+                        else open = true;
                     }
                 };
                 addTime(ta);
                 addTime(tb);
                 for (float kt : g.keyTimes)
                     if (kt > ta && kt < tb) addTime(kt);
+                if (open) b = box;
             }
             if (Lens) {
                 // Motion and defocus: each sample's bound is its interval's, shifted by its
@@ -256,6 +269,31 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             }
         }
     }
+}
+
+void Hider::hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s, bool opaque) {
+    ++counters_.sampleHits;
+    float *values = scratch_.data();
+    if (g.smooth) {
+        auto bilerp = [&](const Color &a, const Color &b, const Color &c, const Color &d) {
+            return lerp(lerp(a, b, uv.x), lerp(c, d, uv.x), uv.y);
+        };
+        Color ci = bilerp(g.Ci[idx[0]], g.Ci[idx[1]], g.Ci[idx[2]], g.Ci[idx[3]]);
+        Color oi = bilerp(g.Oi[idx[0]], g.Oi[idx[1]], g.Oi[idx[2]], g.Oi[idx[3]]);
+        values[0] = ci.x, values[1] = ci.y, values[2] = ci.z;
+        values[3] = oi.x, values[4] = oi.y, values[5] = oi.z;
+        const float *ch = g.channels;
+        for (int c = 0; c < channels_; ++c)
+            values[6 + c] = lerp(lerp(ch[idx[0] * channels_ + c], ch[idx[1] * channels_ + c], uv.x),
+                                 lerp(ch[idx[2] * channels_ + c], ch[idx[3] * channels_ + c], uv.x),
+                                 uv.y);
+    } else {
+        int v0 = idx[0];
+        values[0] = g.Ci[v0].x, values[1] = g.Ci[v0].y, values[2] = g.Ci[v0].z;
+        values[3] = g.Oi[v0].x, values[4] = g.Oi[v0].y, values[5] = g.Oi[v0].z;
+        for (int c = 0; c < channels_; ++c) values[6 + c] = g.channels[v0 * channels_ + c];
+    }
+    store(s, z, values, opaque, g.matte);
 }
 
 void Hider::insert(const MicroGrid &g) {

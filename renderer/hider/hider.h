@@ -22,8 +22,24 @@ struct MicroGrid {
     int channelCount = 0;           // extra values per vertex (output variables)
     const float *channels = nullptr;
     const uint8_t *skip = nullptr;  // per micropolygon: 1 to ignore (backfacing, clipped)
+    // Optional camera-space positions per key (with HiderSettings::projection): moving
+    // micropolygons are then interpolated in camera space and projected per sample, exact for
+    // motion in depth and for vertices that pass behind the eye during the shutter.
+    std::vector<const Vec3 *> cameraPositions;
     bool matte = false;
     bool smooth = false;  // Gouraud across the micropolygon, else the colour of its first vertex
+};
+
+// Camera space to raster space, for micropolygons projected per sample (see MicroGrid).
+struct RasterProjection {
+    bool perspective = true;
+    float eyeEpsilon = 1e-7f;  // nearer than this a vertex cannot be projected
+    float screenScale = 1, left = -1, top = 1, rasterPerScreenX = 1, rasterPerScreenY = 1;
+    Vec3 operator()(const Vec3 &p) const {
+        float sx = p.x * screenScale, sy = p.y * screenScale;
+        if (perspective) sx /= p.z, sy /= p.z;
+        return Vec3((sx - left) * rasterPerScreenX, (top - sy) * rasterPerScreenY, p.z);
+    }
 };
 
 struct HiderSettings {
@@ -33,6 +49,7 @@ struct HiderSettings {
     // Lens: raster shift per unit lens offset is lensScale * (1/focaldistance - 1/z).
     bool depthOfField = false;
     float lensScaleX = 0, lensScaleY = 0, invFocalDistance = 0;
+    RasterProjection projection;
 };
 
 struct HiderCounters {
@@ -64,6 +81,8 @@ private:
     void store(size_t sample, float z, const float *values, bool opaque, bool matte);
     template <bool Moving, bool Lens>
     void insertMicropolygon(const MicroGrid &g, int i, int j);
+    // A sample hit at bilinear (u, v) and depth z: interpolate the values and store them.
+    void hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s, bool opaque);
 
     HiderSettings settings_;
     const SampleSet &samples_;

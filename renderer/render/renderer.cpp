@@ -127,7 +127,10 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
     std::vector<std::vector<int>> bucketPieces(size_t(bx) * by);
     std::unique_ptr<PieceSlot[]> slots(new PieceSlot[pieces.size()]);
     for (size_t p = 0; p < pieces.size(); ++p) {
+        // Clamped first: a piece that passes behind the eye has an unbounded raster bound.
         Bounds2f r = pieces[p].rasterBound;
+        r.lo = glm::clamp(r.lo, Vec2(-1e8f), Vec2(1e8f));
+        r.hi = glm::clamp(r.hi, Vec2(-1e8f), Vec2(1e8f));
         PixelRect grow = film.sampleRect({0, 0, 0, 0});  // margin only
         int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0, x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
         int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0, y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
@@ -165,6 +168,13 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
     hs.nearClip = camera.nearClip;
     hs.farClip = camera.farClip;
     hs.depthOfField = camera.depthOfField;
+    hs.projection.perspective = camera.projection == ProjectionKind::Perspective;
+    hs.projection.eyeEpsilon = std::max(camera.nearClip * 0.5f, 1e-7f);
+    hs.projection.screenScale = camera.screenScale;
+    hs.projection.left = camera.screenWindow[0];
+    hs.projection.top = camera.screenWindow[3];
+    hs.projection.rasterPerScreenX = camera.rasterPerScreenX();
+    hs.projection.rasterPerScreenY = camera.rasterPerScreenY();
     if (camera.depthOfField) {
         hs.lensScaleX = camera.lensRadius * camera.screenScale * camera.rasterPerScreenX();
         hs.lensScaleY = camera.lensRadius * camera.screenScale * camera.rasterPerScreenY();

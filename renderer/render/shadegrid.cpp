@@ -18,6 +18,7 @@ MicroGrid ShadedGrid::micro() const {
     m.nv = grid.nv;
     m.keyTimes = grid.primitive->times;
     for (const auto &k : grid.raster) m.positions.push_back(k.data());
+    for (const auto &k : cameraP) m.cameraPositions.push_back(k.data());
     m.Ci = grid.Ci.data();
     m.Oi = grid.Oi.data();
     m.channels = channels.data();
@@ -118,6 +119,8 @@ void shadeGrid(ShadedGrid &out, const Scene &scene, const Camera &camera,
         g.raster[k].resize(n);
         for (int i = 0; i < n; ++i) g.raster[k][i] = camera.rasterFromCamera(g.P[k][i]);
     }
+    // Moving grids keep camera space: the hider interpolates there and projects per sample.
+    if (g.P.size() > 1) out.cameraP = g.P;
     // The hider needs only raster positions and values: free the shading inputs now.
     g.P = {};
     g.N = g.Ng = g.dPdu = g.dPdv = {};

@@ -1,0 +1,113 @@
+// Numerically hard cases stay stable: the eye plane while moving and defocused, huge circles
+// of confusion, motion across the frame, the focal plane, far coordinates, samples on edges.
+#include <catch2/catch.hpp>
+
+#include "helpers.h"
+
+using namespace penumbra;
+
+namespace {
+
+// Every channel of every pixel is finite (depth may be +inf where nothing was seen).
+void checkFinite(const Film &film) {
+    for (int y = 0; y < film.height(); ++y)
+        for (int x = 0; x < film.width(); ++x) {
+            const float *p = film.pixel(x, y);
+            for (int c = 0; c < film.floatsPerPixel(); ++c) {
+                if (c == 4 && std::isinf(p[c]) && p[c] > 0) continue;
+                REQUIRE(std::isfinite(p[c]));
+            }
+        }
+}
+
+}  // namespace
+
+TEST_CASE("a floor through the eye plane, moving and defocused, keeps the ground and draws nothing behind") {
+    std::string rib =
+        "Format 64 48 1\nPixelSamples 3 3\nShutter 0 1\nProjection \"perspective\" \"fov\" 60\n"
+        "Clipping 0.1 1000\nDepthOfField 2 0.2 3\nRotate 10 1 0 0\nWorldBegin\nSurface \"constant\"\n"
+        "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0.5 0 2\nMotionEnd\n"
+        "Polygon \"P\" [-500 -1 -500  500 -1 -500  500 -1 500  -500 -1 500]\n"
+        // A card behind the camera that must never show.
+        "AttributeBegin\nColor [1 0 0]\nPolygon \"P\" [-5 -5 -2  5 -5 -2  5 5 -2  -5 5 -2]\nAttributeEnd\n"
+        "WorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    checkFinite(*r.film);
+    for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 47)[3] == Approx(1));
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, y)[1] == Approx(r.film->pixel(x, y)[0]));
+}
+
+TEST_CASE("fstop 0.5 on near geometry: a huge circle of confusion stays finite and keeps energy") {
+    // A small constant disk far out of focus; its alpha still sums to its in-focus area.
+    auto render = [](const char *dof) {
+        std::string rib = std::string("Format 96 96 1\nPixelSamples 8 8\nPixelFilter \"box\" 1 1\n"
+                                      "Projection \"perspective\" \"fov\" 60\n") + dof +
+                          "WorldBegin\nSurface \"constant\"\nTranslate 0 0 0.5\nDisk 0 0.02 360\nWorldEnd\n";
+        return test::renderRib(rib);
+    };
+    FrameResult sharp = render(""), blurred = render("DepthOfField 0.5 0.1 10\n");
+    checkFinite(*blurred.film);
+    double a = test::channelSum(*sharp.film, 3), b = test::channelSum(*blurred.film, 3);
+    CHECK(b == Approx(a).epsilon(0.03));
+    // And it really is blurred: the brightest pixel is far dimmer.
+    float peak = 0;
+    for (int y = 0; y < 96; ++y)
+        for (int x = 0; x < 96; ++x) peak = std::max(peak, blurred.film->pixel(x, y)[3]);
+    CHECK(peak < 0.2f);
+}
+
+TEST_CASE("an object crossing the whole frame during the shutter") {
+    std::string rib =
+        "Format 80 20 1\nPixelSamples 6 6\nPixelFilter \"box\" 1 1\nShutter 0 1\n"
+        "Projection \"orthographic\"\nScreenWindow 0 80 0 20\nWorldBegin\nSurface \"constant\"\n"
+        "MotionBegin [0 1]\nTranslate -20 10 5\nTranslate 100 10 5\nMotionEnd\n"
+        "Polygon \"P\" [-4 -4 0  4 -4 0  4 4 0  -4 4 0]\nWorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    checkFinite(*r.film);
+    // On screen for 88 of its 120 units of travel (its centre from -4 to 84 shows some part).
+    // Energy: area 64 times the time fully or partly on screen, here exactly 80/120 of 64*...
+    // Integrated coverage equals area x (frame width / travel) = 64 * 80 / 120.
+    CHECK(test::channelSum(*r.film, 3) == Approx(64.0 * 80 / 120).epsilon(0.02));
+}
+
+TEST_CASE("micropolygons exactly on the focal plane render as with a pinhole") {
+    auto render = [](const char *dof) {
+        std::string rib = std::string("Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+                                      "Projection \"perspective\" \"fov\" 60\n") + dof +
+                          "WorldBegin\nSurface \"constant\"\nTranslate 0 0 4\nDisk 0 1 360\nWorldEnd\n";
+        return test::renderRib(rib);
+    };
+    FrameResult pin = render(""), focused = render("DepthOfField 1 1 4\n");
+    double area = test::channelSum(*pin.film, 3);
+    CHECK(test::channelSum(*focused.film, 3) == Approx(area).epsilon(0.003));
+    // Sharp: pixels well inside are exactly covered, well outside exactly empty.
+    CHECK(focused.film->pixel(32, 32)[3] == 1);
+    CHECK(focused.film->pixel(2, 2)[3] == 0);
+}
+
+TEST_CASE("coordinates of 1e6 render like coordinates near the origin") {
+    auto render = [](double offset) {
+        std::ostringstream rib;
+        rib << "Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nProjection \"perspective\" \"fov\" 60\n"
+            << "Translate 0 0 4\nTranslate " << -offset << " 0 " << -offset << "\nWorldBegin\nSurface \"constant\"\n"
+            << "Translate " << offset << " 0 " << offset << "\nSphere 1 -1 1 360\nWorldEnd\n";
+        return test::renderRib(rib.str());
+    };
+    FrameResult near = render(0), far = render(1e6);
+    checkFinite(*far.film);
+    CHECK(test::channelSum(*far.film, 3) == Approx(test::channelSum(*near.film, 3)).epsilon(0.005));
+}
+
+TEST_CASE("samples exactly on shared edges are counted once") {
+    // No jitter: samples sit at stratum centres, x = k + 0.25 and k + 0.75; two squares share the
+    // edge x = 8.25, exactly under a column of samples.
+    std::string rib = test::orthoHeader(16, 8, 2) + "Hider \"hidden\" \"jitter\" [0]\n"
+                      "WorldBegin\nSurface \"constant\"\nOpacity [0.5 0.5 0.5]\n"
+                      "Polygon \"P\" [2.25 0 1  8.25 0 1  8.25 8 1  2.25 8 1]\n"
+                      "Polygon \"P\" [8.25 0 1  14.25 0 1  14.25 8 1  8.25 8 1]\nWorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    // Half-opaque: a sample taken twice would show alpha 0.75 instead of 0.5.
+    for (int y = 0; y < 8; ++y)
+        for (int x = 3; x < 13; ++x) CHECK(r.film->pixel(x, y)[3] == Approx(0.5f));
+}
