@@ -133,7 +133,7 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
                 if (!q.isFloat()) {
                     Rng rng(hashValues(uint64_t(x), uint64_t(y), uint64_t(c), seed));
                     float dither = q.dither * (2 * rng.uniform() - 1);
-                    v = std::round(q.one * v + dither);
+                    v = std::round(q.zero + (q.one - q.zero) * v + dither);
                     v = std::clamp(v, q.min, q.max);
                     if (type == OIIO::TypeDesc::UINT8) v /= 255.0f;
                     else if (type == OIIO::TypeDesc::UINT16) v /= 65535.0f;

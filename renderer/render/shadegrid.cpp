@@ -71,14 +71,23 @@ void shadeGrid(ShadedGrid &out, const Scene &scene, const Camera &camera,
             lights.lights.push_back(scene.lights[l].shader.get());
     attr.surface->shade(b, lights, textures);
 
-    // Output variables, in the film's layout.
+    // Output variables, in the film's layout; normals unit length so that maps read directly.
     out.channels.assign(size_t(n) * layout.aovFloats, 0.0f);
+    std::vector<Vec3> unitN, unitNg;
+    if (layout.find("N")) {
+        unitN.resize(n);
+        for (int i = 0; i < n; ++i) unitN[i] = glm::normalize(g.N[i]);
+    }
+    if (layout.find("Ng")) {
+        unitNg.resize(n);
+        for (int i = 0; i < n; ++i) unitNg[i] = glm::normalize(g.Ng[i]);
+    }
     for (const ChannelLayout::Aov &aov : layout.aovs) {
         const float *src = nullptr;
         int comps = aov.components;
         const std::string &name = aov.name;
-        if (name == "N") src = &g.N[0].x;
-        else if (name == "Ng") src = &g.Ng[0].x;
+        if (name == "N") src = &unitN[0].x;
+        else if (name == "Ng") src = &unitNg[0].x;
         else if (name == "P") src = &P[0].x;
         else if (name == "I") src = &I[0].x;
         else if (name == "Cs") src = &g.Cs[0].x;

@@ -13,9 +13,12 @@ namespace penumbra {
 enum class ProjectionKind { Perspective, Orthographic };
 enum class DepthFilter { Min, Max, Average, Midpoint };
 
+// Quantize: round(zero + (one - zero) v + dither r), clamped to [min, max]. RI's Quantize
+// request has zero 0; a Display's "quantize" parameter is [zero one min max] (PRMan's order).
 struct Quantize {
     float one = 255, min = 0, max = 255, dither = 0.5f;
-    bool isFloat() const { return one == 0; }
+    float zero = 0;
+    bool isFloat() const { return one == 0 && zero == 0; }
 };
 
 struct DisplaySpec {

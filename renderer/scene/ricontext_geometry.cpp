@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imagebufalgo.h>
 
+#include "renderer/geometry/subdivision.h"
 #include "renderer/rib/args.h"
 #include "renderer/scene/ricontext.h"
 
@@ -125,12 +126,22 @@ bool RiContext::handleGeometry(const Request &req) {
         return true;
     }
     if (n == "SubdivisionMesh") {
-        diagnostics_.warningOnce("SubdivisionMesh", req.where,
-                                 "SubdivisionMesh is not supported yet; ignored");
-        if (motion_.active) {
-            motion_.shapes.push_back({});
-            motion_.primitiveName = n;
+        size_t i = 0;
+        SubdivisionInput in;
+        in.scheme = stringArg(req, &i);
+        in.nverts = intArrayArg(req, &i);
+        in.verts = intArrayArg(req, &i);
+        // Optional tags: four arrays (names, counts, integers, floats) before the parameters.
+        if (i < req.args.size() && (req.args[i].kind == RibValue::StringArray ||
+                                    (req.args[i].kind == RibValue::NumberArray && req.args[i].numbers.empty()))) {
+            in.tags = req.args[i].strings;
+            ++i;
+            in.nargs = intArrayArg(req, &i);
+            in.intargs = intArrayArg(req, &i);
+            in.floatargs = arrayArg(req, &i);
         }
+        ParamList p = parseParamList(req, i, declarations_);
+        addShapes(req, buildSubdivisionMesh(in, p, req.where, diagnostics_));
         return true;
     }
     return false;

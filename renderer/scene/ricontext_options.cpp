@@ -146,7 +146,10 @@ bool RiContext::handleOptions(const Request &req) {
         ParamList p = parseParamList(req, i, declarations_);
         if (const Param *q = p.find("quantize"); q && q->floats.size() >= 4) {
             d.quantizeSet = true;
-            d.quantize = {q->floats[0], q->floats[1], q->floats[2], q->floats[3]};
+            d.quantize.zero = q->floats[0];
+            d.quantize.one = q->floats[1];
+            d.quantize.min = q->floats[2];
+            d.quantize.max = q->floats[3];
             if (const Param *dd = p.find("dither"); dd && !dd->floats.empty())
                 d.quantize.dither = dd->floats[0];
         }
