@@ -181,7 +181,13 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         range(lens.lo.y, lens.hi.y, settings_.lensScaleY, &r.lo.y, &r.hi.y);
         return r;
     };
-    if (Lens && !Moving) {
+    if (Lens && !Moving && std::max(coc.x, coc.y) < 1) {
+        // Nearly in focus: one widened bound is cheaper than one per lens stratum.
+        forPixels(full, [&](size_t base) {
+            for (int si = 0; si < N; ++si)
+                if (inside(full, base + si)) test(base + si);
+        });
+    } else if (Lens && !Moving) {
         // Defocus: one bound per lens stratum, holding one sample of every pixel.
         for (int k = 0; k < N; ++k) {
             Bounds2f shift = lensShift(k);

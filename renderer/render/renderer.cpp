@@ -80,6 +80,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
     const Options &options = scene.options;
     FrameStats stats;
     stats.frame = scene.frame;
+    stats.parse = scene.parseSeconds;
     stats.primitives = scene.primitives.size();
 
     int threads = settings.threads > 0 ? settings.threads

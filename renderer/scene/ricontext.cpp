@@ -52,6 +52,23 @@ Attributes &RiContext::mutableAttributes() {
     return *attributes_;
 }
 
+void RiContext::pushState(bool withOptions) {
+    if (withOptions) optionStack_.push_back(options_);
+    attributeStack_.push_back(attributes_);
+    transformStack_.push_back(transform_);
+}
+
+void RiContext::popState(bool withOptions, bool restoreAttributes) {
+    if (withOptions) {
+        options_ = optionStack_.back();
+        optionStack_.pop_back();
+    }
+    if (restoreAttributes) attributes_ = attributeStack_.back();
+    attributeStack_.pop_back();
+    transform_ = transformStack_.back();
+    transformStack_.pop_back();
+}
+
 void RiContext::pushBlock(Block b, const SourceLocation &where) {
     blocks_.push_back(b);
     blockStarts_.push_back(where);
@@ -95,21 +112,14 @@ void RiContext::handle(const Request &req) {
         size_t i = 0;
         if (!req.args.empty()) frame_ = int(numberArgs(req, &i, 1)[0]);
         pushBlock(Block::Frame, req.where);
-        optionStack_.push_back(options_);
-        attributeStack_.push_back(attributes_);
-        transformStack_.push_back(transform_);
+        pushState(true);
         return;
     }
     if (n == "FrameEnd") {
         popBlock(Block::Frame, req);
         cameraLights_.clear();
         lightHandles_.clear();
-        options_ = optionStack_.back();
-        optionStack_.pop_back();
-        attributes_ = attributeStack_.back();
-        attributeStack_.pop_back();
-        transform_ = transformStack_.back();
-        transformStack_.pop_back();
+        popState(true, true);
         return;
     }
     if (n == "WorldBegin") return worldBegin(req);
@@ -117,17 +127,13 @@ void RiContext::handle(const Request &req) {
     if (n == "AttributeBegin" || n == "TransformBegin") {
         bool attr = n == "AttributeBegin";
         pushBlock(attr ? Block::Attribute : Block::Transform, req.where);
-        attributeStack_.push_back(attributes_);
-        transformStack_.push_back(transform_);
+        pushState(false);
         return;
     }
     if (n == "AttributeEnd" || n == "TransformEnd") {
         bool attr = n == "AttributeEnd";
         popBlock(attr ? Block::Attribute : Block::Transform, req);
-        if (attr) attributes_ = attributeStack_.back();
-        attributeStack_.pop_back();
-        transform_ = transformStack_.back();
-        transformStack_.pop_back();
+        popState(false, attr);
         return;
     }
     if (n == "SolidBegin") {
@@ -184,8 +190,7 @@ void RiContext::handle(const Request &req) {
         std::string handle = handleArg(req, &i);
         if (defining_) throw RibError(req.where, "ObjectBegin inside an object definition");
         pushBlock(Block::Object, req.where);
-        attributeStack_.push_back(attributes_);
-        transformStack_.push_back(transform_);
+        pushState(false);
         currentObject_ = handle;
         objects_[handle].clear();
         defining_ = &objects_[handle];
@@ -196,10 +201,7 @@ void RiContext::handle(const Request &req) {
     if (n == "ObjectEnd") {
         popBlock(Block::Object, req);
         defining_ = nullptr;
-        attributes_ = attributeStack_.back();
-        attributeStack_.pop_back();
-        transform_ = transformStack_.back();
-        transformStack_.pop_back();
+        popState(false, true);
         return;
     }
     if (n == "ObjectInstance") {
@@ -260,9 +262,7 @@ void RiContext::worldBegin(const Request &req) {
     pushBlock(Block::World, req.where);
     options_.cameraFromWorld = transform_;
     inWorld_ = true;
-    optionStack_.push_back(options_);
-    attributeStack_.push_back(attributes_);
-    transformStack_.push_back(transform_);
+    pushState(true);
     transform_ = TransformKeys{};
     coordinateSystems_.clear();
     coordinateSystems_["world"] = TransformKeys{};
@@ -280,16 +280,14 @@ void RiContext::worldEnd(const Request &req) {
     inWorld_ = false;
     // The frame renders with the options of WorldBegin; options set inside are ignored.
     scene_.options = optionStack_.back();
+    auto now = std::chrono::steady_clock::now();
+    scene_.parseSeconds = std::chrono::duration<double>(now - lastFrameEnd_).count();
+    lastFrameEnd_ = now;
     if (onJob_) onJob_(Job{std::make_shared<const Scene>(std::move(scene_)), {}});
     ++framesRendered_;
     scene_.primitives.clear();
     scene_.lights.clear();
-    options_ = optionStack_.back();
-    optionStack_.pop_back();
-    attributes_ = attributeStack_.back();
-    attributeStack_.pop_back();
-    transform_ = transformStack_.back();
-    transformStack_.pop_back();
+    popState(true, true);
     ++frame_;
 }
 

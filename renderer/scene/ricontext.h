@@ -2,6 +2,7 @@
 // object definitions. Requests go in; a Scene comes out at every WorldEnd.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -62,6 +63,9 @@ private:
 
     Attributes &mutableAttributes();
     void pushBlock(Block b, const SourceLocation &where);
+    // Saves (and restores) the transform, the attributes and, for frames and worlds, options.
+    void pushState(bool withOptions);
+    void popState(bool withOptions, bool restoreAttributes);
     void popBlock(Block b, const Request &req);
     void applyTransform(const Request &req, const Mat4 &m, bool replace);
     void addShapes(const Request &req, ShapeList shapes);
@@ -103,6 +107,7 @@ private:
     TransformKeys objectTransform_;
     std::optional<Bounds3f> detailBound_;
     int nextPrimitiveId_ = 0;
+    std::chrono::steady_clock::time_point lastFrameEnd_ = std::chrono::steady_clock::now();
 };
 
 }  // namespace penumbra

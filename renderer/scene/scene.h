@@ -18,6 +18,7 @@ struct LightInstance {
 struct Scene {
     Options options;
     int frame = 0;
+    double parseSeconds = 0;  // reading the RIB of this frame (since the previous WorldEnd)
     std::vector<LightInstance> lights;
     std::vector<Primitive> primitives;
 };
