@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "renderer/scene/declarations.h"
+#include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
 
 namespace penumbra {
@@ -23,8 +24,12 @@ public:
 };
 
 // Builds a built-in light in the light's coordinate system (cameraFromLight), or nullptr.
+// Shadowed lights (shadowspot, shadowdistant, shadowpoint) look their maps up in world space,
+// hence worldFromCamera; `where` is the LightSource request, for errors about its maps.
 std::shared_ptr<LightShader> makeLightShader(const std::string &name, const ParamList &params,
-                                             const Mat4 &cameraFromLight);
+                                             const Mat4 &cameraFromLight,
+                                             const Mat4 &worldFromCamera = Mat4(1.0),
+                                             const SourceLocation &where = {});
 
 struct LightList {
     std::vector<const LightShader *> lights;

@@ -2,6 +2,7 @@
 #include <algorithm>
 
 #include "shading/light.h"
+#include "shading/texture.h"
 
 namespace penumbra {
 
@@ -97,8 +98,80 @@ private:
 
 }  // namespace
 
-std::shared_ptr<LightShader> makeLightShader(const std::string &name, const ParamList &p,
-                                             const Mat4 &cameraFromLight) {
+static std::shared_ptr<LightShader> makePlainLight(const std::string &name, const ParamList &p,
+                                                   const Mat4 &cameraFromLight);
+
+namespace {
+
+// A light seen through shadow maps: the inner light's Cl times the unoccluded fraction.
+class ShadowedLight : public LightShader {
+public:
+    ShadowedLight(std::shared_ptr<LightShader> inner, std::vector<std::string> maps,
+                  ShadowLookup lookup, const Mat4 &worldFromCamera, Vec3 lightWorld,
+                  SourceLocation where)
+        : inner_(std::move(inner)), maps_(std::move(maps)), lookup_(lookup),
+          worldFromCamera_(worldFromCamera), lightWorld_(lightWorld), where_(std::move(where)) {}
+    void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
+                    const TextureService &textures) const override {
+        inner_->illuminate(n, P, L, Cl, textures);
+        std::vector<std::shared_ptr<const ShadowMap>> maps;
+        for (const std::string &m : maps_) maps.push_back(m.empty() ? nullptr : textures.shadowMap(m, where_));
+        for (int i = 0; i < n; ++i) {
+            if (Cl[i] == Color(0.0f)) continue;
+            Vec3 Pw = transformPoint(worldFromCamera_, P[i]);
+            const ShadowMap *map = maps[0].get();
+            if (maps.size() == 6) {
+                // shadowpoint: the map of the cube face the point lies behind (px nx py ny pz nz).
+                Vec3 d = Pw - lightWorld_;
+                int axis = std::abs(d.x) > std::abs(d.y) ? (std::abs(d.x) > std::abs(d.z) ? 0 : 2)
+                                                         : (std::abs(d.y) > std::abs(d.z) ? 1 : 2);
+                map = maps[2 * axis + (d[axis] < 0 ? 1 : 0)].get();
+            }
+            if (map) Cl[i] *= 1 - map->occlusion(Pw, lookup_);
+        }
+    }
+
+private:
+    std::shared_ptr<LightShader> inner_;
+    std::vector<std::string> maps_;
+    ShadowLookup lookup_;
+    Mat4 worldFromCamera_;
+    Vec3 lightWorld_;
+    SourceLocation where_;
+};
+
+}  // namespace
+
+std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const ParamList &p,
+                                             const Mat4 &cameraFromLight, const Mat4 &worldFromCamera,
+                                             const SourceLocation &where) {
+    // The shadowed lights are the plain ones seen through their maps.
+    bool shadowed = fullName.rfind("shadow", 0) == 0 && fullName != "shadow";
+    std::string name = shadowed ? fullName.substr(6) : fullName;
+    if (shadowed && name != "spot" && name != "distant" && name != "point") return nullptr;
+    if (shadowed) name += "light";
+    std::shared_ptr<LightShader> plain = makePlainLight(name, p, cameraFromLight);
+    if (shadowed && plain) {
+        ShadowLookup lookup;
+        lookup.samples = int(p.getFloat("samples", float(lookup.samples)));
+        lookup.blur = p.getFloat("blur", lookup.blur);
+        lookup.bias = p.getFloat("bias", lookup.bias);
+        lookup.width = p.getFloat("width", lookup.width);
+        std::vector<std::string> maps;
+        if (name == "pointlight") {
+            for (const char *face : {"sfpx", "sfnx", "sfpy", "sfny", "sfpz", "sfnz"})
+                maps.push_back(p.getString(face, ""));
+        } else {
+            maps.push_back(p.getString("shadowname", ""));
+        }
+        Vec3 from = transformPoint(worldFromCamera * cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));
+        return std::make_shared<ShadowedLight>(plain, maps, lookup, worldFromCamera, from, where);
+    }
+    return plain;
+}
+
+static std::shared_ptr<LightShader> makePlainLight(const std::string &name, const ParamList &p,
+                                                   const Mat4 &cameraFromLight) {
     Color c = p.getFloat("intensity", 1.0f) * lightColor(p);
     if (name == "ambientlight") return std::make_shared<AmbientLight>(c);
     Vec3 from = transformPoint(cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));

@@ -27,6 +27,24 @@ std::string TextureService::resolve(const std::string &name) const {
     return {};
 }
 
+std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &name,
+                                                          const SourceLocation &where) const {
+    std::lock_guard lock(shadowMutex_);
+    if (auto it = shadowMaps_.find(name); it != shadowMaps_.end()) return it->second;
+    std::shared_ptr<const ShadowMap> map;
+    std::string path = resolve(name);
+    if (path.empty()) {
+        diagnostics_.warningOnce("shadow:" + name, where,
+                                 "cannot find shadow map \"" + name + "\"; the light is unshadowed");
+    } else {
+        std::string error;
+        map = ShadowMap::load(path, &error);
+        if (!map) throw RibError(where, "\"" + name + "\" is not a shadow map: " + error);
+    }
+    shadowMaps_[name] = map;
+    return map;
+}
+
 bool TextureService::texture(const std::string &name, float s, float t, float dsdx, float dtdx,
                              float dsdy, float dtdy, int nchannels, float *out) const {
     std::string path = resolve(name);

@@ -1,9 +1,13 @@
 // The texture service: filtered texture and environment lookups through OIIO's TextureSystem.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
+
+#include "shading/shadowmap.h"
 
 #include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
@@ -30,11 +34,16 @@ public:
     bool environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx, const Vec3 &dRdy,
                      int nchannels, float *out) const;
     std::string resolve(const std::string &name) const;
+    // A shadow map by name, read once; nullptr (after one warning) when the file is missing.
+    // A file that is not a shadow map is an error at `where` (the light that asked for it).
+    std::shared_ptr<const ShadowMap> shadowMap(const std::string &name, const SourceLocation &where) const;
 
 private:
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;
     OIIO::TextureSystem *system_;
+    mutable std::mutex shadowMutex_;
+    mutable std::map<std::string, std::shared_ptr<const ShadowMap>> shadowMaps_;
 };
 
 }  // namespace penumbra

@@ -87,3 +87,14 @@ TEST_CASE("geometry crossing the eye plane keeps the ground under the camera") {
     for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 47)[3] == Approx(1));
     for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 0)[3] == 0);  // sky above the horizon
 }
+
+TEST_CASE("CropWindow renders only its part of the frame") {
+    std::string rib = test::orthoHeader(40, 20, 2) + "CropWindow 0.25 0.75 0.5 1\n"
+                      "WorldBegin\nSurface \"constant\"\nPolygon \"P\" [-10 -10 1 50 -10 1 50 30 1 -10 30 1]\nWorldEnd\n";
+    FrameResult r = test::renderRib(rib);
+    for (int y = 0; y < 20; ++y)
+        for (int x = 0; x < 40; ++x) {
+            bool in = x >= 10 && x < 30 && y >= 10;
+            CHECK(r.film->pixel(x, y)[3] == (in ? 1.0f : 0.0f));
+        }
+}

@@ -171,3 +171,19 @@ TEST_CASE("bad subdivision topology is a FILE:LINE error") {
     std::vector<float> three(P.begin(), P.begin() + 9);
     CHECK(error({"catmull-clark", {3}, {0, 1, 2}, {}, {}, {}, {}}, three) == -1);
 }
+
+TEST_CASE("a SubdivisionMesh in a motion block deforms; under a moving transform it moves") {
+    std::string mesh = "SubdivisionMesh \"catmull-clark\" [3 3 3 3] [0 1 3 1 2 3 2 0 3 2 1 0] \"P\" ";
+    auto scenes = test::parseScenes(
+        "Shutter 0 1\nWorldBegin\nMotionBegin [0 1]\n" + mesh + "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\n" + mesh +
+        "[1 0 0 -0.5 1.5 0 -0.5 -1 0 0 0 1]\nMotionEnd\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\n"
+        "MotionEnd\n" + mesh + "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\nWorldEnd\n");
+    const auto &prims = scenes.at(0)->primitives;
+    // A tetrahedron: four triangles, three quad sub-faces each.
+    REQUIRE(prims.size() == 24);
+    CHECK(prims[0].shapes.size() == 2);  // deformation keys
+    CHECK(prims[0].times.size() == 2);
+    CHECK(prims[12].shapes.size() == 1);  // rigid, with transform keys
+    CHECK(prims[12].times.size() == 2);
+    CHECK(transformPoint(prims[12].cameraFromObject[1], Vec3(0)).x == Approx(1));
+}

@@ -125,6 +125,9 @@ int main(int argc, char **argv) {
                 frames.push_back(renderFrame(*job.scene, settings, diagnostics).stats);
             }
         }
+    } catch (const RibError &e) {
+        std::fprintf(stderr, "%s\n", e.what());  // e.g. a light's map that is not a shadow map
+        return 1;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "penumbra: error: %s\n", e.what());
         return 1;

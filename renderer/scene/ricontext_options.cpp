@@ -294,17 +294,11 @@ bool RiContext::handleAttributes(const Request &req) {
         std::string handle = handleArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
         // Before WorldBegin a light lives in camera space; it joins the next world.
-        // Shadowed lights light without shadows until shadow maps arrive.
-        std::string base = name == "shadowspot" ? "spotlight"
-                           : name == "shadowdistant" ? "distantlight"
-                           : name == "shadowpoint"   ? "pointlight"
-                                                     : name;
-        if (base != name)
-            diagnostics_.warningOnce("shadowlight:" + name, req.where,
-                                     "light \"" + name + "\": shadow maps are not supported yet; "
-                                     "lighting as \"" + base + "\" without shadows");
         std::shared_ptr<LightShader> shader;
-        if (n == "LightSource") shader = makeLightShader(base, p, currentCameraFromObject());
+        Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
+        if (n == "LightSource")
+            shader = makeLightShader(name, p, currentCameraFromObject(), inWorld_ ? worldFromCamera : Mat4(1.0),
+                                     req.where);
         if (!shader)
             diagnostics_.warningOnce("light:" + name, req.where,
                                      (n == "AreaLightSource" ? "area light \"" : "light \"") + name +

@@ -1,0 +1,41 @@
+// Shadow maps: a depth image with the camera and screen matrices of the view it was rendered
+// from, looked up by percentage-closer filtering (Reeves, Salesin and Cook 1987).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "renderer/util/math.h"
+
+namespace penumbra {
+
+struct ShadowLookup {
+    int samples = 16;     // stratified taps
+    float blur = 0;       // extra filter width, as a fraction of the map
+    float width = 1;      // filter width multiplier, in texels
+    float bias = 0.225f;  // depth offset against self-shadowing (PRMan's default)
+};
+
+class ShadowMap {
+public:
+    // Reads a depth map (zfile or MakeShadow output); empty `error` on success.
+    static std::shared_ptr<ShadowMap> load(const std::string &path, std::string *error);
+    ShadowMap(int w, int h, std::vector<float> depth, const Mat4 &cameraFromWorld, const Mat4 &screenFromWorld)
+        : w_(w), h_(h), depth_(std::move(depth)), cameraFromWorld_(cameraFromWorld), screenFromWorld_(screenFromWorld) {}
+
+    // The fraction of the filter region that is nearer to the light than P (world space):
+    // 0 lit, 1 in shadow. Taps are stratified and jittered from a hash of P, so the answer is
+    // the same on every run and every thread.
+    float occlusion(const Vec3 &Pworld, const ShadowLookup &lookup) const;
+    float depthAt(int x, int y) const { return depth_[size_t(y) * w_ + x]; }
+    int width() const { return w_; }
+    int height() const { return h_; }
+
+private:
+    int w_, h_;
+    std::vector<float> depth_;
+    Mat4 cameraFromWorld_, screenFromWorld_;
+};
+
+}  // namespace penumbra
