@@ -18,7 +18,7 @@ std::shared_ptr<ShadowMap> ShadowMap::load(const std::string &path, std::string 
     const OIIO::ParamValue *wc = spec.find_attribute("worldtocamera", OIIO::TypeMatrix);
     const OIIO::ParamValue *ws = spec.find_attribute("worldtoscreen", OIIO::TypeMatrix);
     if (!wc || !ws || spec.nchannels < 1) {
-        *error = "not a shadow map (no worldtocamera/worldtoscreen matrices)";
+        *error = "it has no worldtocamera and worldtoscreen matrices";
         return nullptr;
     }
     // Stored as RenderMan's row-vector matrices: glm's column-major storage, element for element.
