@@ -187,3 +187,23 @@ TEST_CASE("a SubdivisionMesh in a motion block deforms; under a moving transform
     CHECK(prims[12].times.size() == 2);
     CHECK(transformPoint(prims[12].cameraFromObject[1], Vec3(0)).x == Approx(1));
 }
+
+TEST_CASE("Loop subdivision of a triangle mesh gives one shape per triangle inside its hull") {
+    Diagnostics quiet;
+    std::vector<float> P = {1, 0, 0, -0.5f, 1, 0, -0.5f, -1, 0, 0, 0, 1};
+    SubdivisionInput in{"loop", {3, 3, 3, 3}, {0, 1, 3, 1, 2, 3, 2, 0, 3, 2, 1, 0}, {}, {}, {}, {}};
+    ShapeList shapes = buildSubdivisionMesh(in, positions(P), {"t.rib", 1}, quiet);
+    REQUIRE(shapes.size() == 4);
+    for (const auto &s : shapes)
+        for (float u : {0.0f, 0.3f, 0.7f})
+            for (float v : {0.0f, 0.4f, 1.0f}) {
+                Vec3 p = at(*s, u, v);
+                CHECK(isFinite(p));
+                // The limit surface shrinks inside the control hull (a tetrahedron).
+                CHECK(p.z >= -1e-4f);
+                CHECK(p.z <= 1.0f);
+                CHECK(p.x <= 1.0f);
+            }
+    SubdivisionInput quads{"loop", {4}, {0, 1, 2, 3}, {}, {}, {}, {}};
+    CHECK_THROWS_AS(buildSubdivisionMesh(quads, positions(P), {"t.rib", 1}, quiet), RibError);
+}
