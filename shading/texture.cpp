@@ -72,8 +72,8 @@ bool TextureService::environment(const std::string &name, const Vec3 &R, const V
         return false;
     }
     OIIO::TextureOpt opt;
-    // OIIO's lat-long convention is y-up; RenderMan environment maps are z-up.
-    Imath::V3f r(R.x, R.z, R.y), rx(dRdx.x, dRdx.z, dRdx.y), ry(dRdy.x, dRdy.z, dRdy.y);
+    // World directions as they are: maps follow OIIO's lat-long convention, y up.
+    Imath::V3f r(R.x, R.y, R.z), rx(dRdx.x, dRdx.y, dRdx.z), ry(dRdy.x, dRdy.y, dRdy.z);
     bool ok = system_->environment(OIIO::ustring(path), opt, r, rx, ry, nchannels, out);
     if (!ok) {
         std::string err = system_->geterror();

@@ -1,4 +1,5 @@
 // Geometry and texture-making requests of the RI context.
+#include <array>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -7,6 +8,7 @@
 
 #include "renderer/geometry/subdivision.h"
 #include "renderer/rib/args.h"
+#include "shading/envmap.h"
 #include "renderer/scene/ricontext.h"
 
 namespace penumbra {
@@ -199,7 +201,17 @@ bool RiContext::handleTextures(const Request &req) {
         return true;
     }
     if (n == "MakeCubeFaceEnvironment") {
-        diagnostics_.warningOnce(n, req.where, n + " is not supported yet; ignored");
+        size_t i = 0;
+        std::array<std::string, 6> faces;
+        for (std::string &f : faces) f = stringArg(req, &i);
+        std::string out = stringArg(req, &i);
+        float fov = numberArgs(req, &i, 1)[0];
+        if (!(fov > 0 && fov < 180)) throw RibError(req.where, n + ": fov must lie in (0, 180)");
+        Diagnostics *diagnostics = &diagnostics_;
+        SourceLocation where = req.where;
+        // Filter name and widths follow; OIIO's mipmapping does the filtering.
+        if (onJob_)
+            onJob_(Job{nullptr, [=] { makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where); }});
         return true;
     }
     return false;

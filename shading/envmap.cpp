@@ -1,0 +1,85 @@
+#include "shading/envmap.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+namespace penumbra {
+
+Mat4 cubeFaceCameraFromWorld(int face) {
+    const double q = glm::radians(90.0);
+    switch (face) {
+        case 0: return glm::rotate(Mat4(1.0), -q, glm::dvec3(0, 1, 0));  // +x
+        case 1: return glm::rotate(Mat4(1.0), q, glm::dvec3(0, 1, 0));   // -x
+        case 2: return glm::rotate(Mat4(1.0), q, glm::dvec3(1, 0, 0));   // +y
+        case 3: return glm::rotate(Mat4(1.0), -q, glm::dvec3(1, 0, 0));  // -y
+        case 4: return Mat4(1.0);                                        // +z
+        default: return glm::rotate(Mat4(1.0), 2 * q, glm::dvec3(0, 1, 0));  // -z
+    }
+}
+
+Vec3 latlongDirection(float s, float t) {
+    // Inverse of OIIO's vector_to_latlong with y up: s = atan2(-x, z)/2pi + 1/2,
+    // t = 1/2 - atan2(y, hypot(x, z))/pi.
+    float phi = (s - 0.5f) * 2 * Pi, theta = (0.5f - t) * Pi;
+    return Vec3(-std::cos(theta) * std::sin(phi), std::sin(theta), std::cos(theta) * std::cos(phi));
+}
+
+bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out, float fov,
+                             Diagnostics &diagnostics, const SourceLocation &where) {
+    OIIO::ImageBuf images[6];
+    int size = 0, channels = 3;
+    for (int k = 0; k < 6; ++k) {
+        images[k] = OIIO::ImageBuf(faces[k]);
+        if (!images[k].read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
+            diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot read \"" + faces[k] + "\"");
+            return false;
+        }
+        size = std::max(size, images[k].spec().width);
+        channels = std::min(std::max(channels, images[k].nchannels()), 4);
+    }
+    float tanHalf = std::tan(radians(fov) * 0.5f);
+    Mat4 cam[6];
+    for (int k = 0; k < 6; ++k) cam[k] = cubeFaceCameraFromWorld(k);
+    int W = 4 * size, H = 2 * size;
+    OIIO::ImageBuf latlong(OIIO::ImageSpec(W, H, channels, OIIO::TypeDesc::FLOAT));
+    std::vector<float> pixel(4);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            Vec3 d = latlongDirection((x + 0.5f) / W, (y + 0.5f) / H);
+            // The face that looks most nearly along d; it holds d inside its field of view.
+            int best = 0;
+            float bestZ = -2;
+            Vec3 dc(0.0f);
+            for (int k = 0; k < 6; ++k) {
+                Vec3 c = transformVector(cam[k], d);
+                if (c.z > bestZ) bestZ = c.z, best = k, dc = c;
+            }
+            const OIIO::ImageBuf &face = images[best];
+            const OIIO::ImageSpec &fs = face.spec();
+            float sx = (dc.x / dc.z / tanHalf + 1) * 0.5f * fs.width;
+            float sy = (1 - dc.y / dc.z / tanHalf) * 0.5f * fs.height;
+            std::fill(pixel.begin(), pixel.end(), 0.0f);
+            face.interppixel(sx, sy, pixel.data(), OIIO::ImageBuf::WrapClamp);
+            latlong.setpixel(x, y, pixel.data(), channels);
+        }
+    std::string tmp = out + ".latlong.tif";
+    if (!latlong.write(tmp)) {
+        diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot write \"" + tmp + "\"");
+        return false;
+    }
+    OIIO::ImageSpec config;
+    config.attribute("maketx:fileformatname", "tiff");
+    std::stringstream log;
+    bool ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxEnvLatl, tmp, out, config, &log);
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    if (!ok) diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + OIIO::geterror());
+    return ok;
+}
+
+}  // namespace penumbra
