@@ -1,7 +1,11 @@
 // The RI 3.2 Appendix A surfaces, over batches of shading points.
 #include <map>
 
+#include <cstring>
+
+#include "renderer/util/random.h"
 #include "shading/illuminance.h"
+#include "shading/sampling.h"
 #include "shading/surface.h"
 #include "shading/texture.h"
 
@@ -144,11 +148,66 @@ private:
     std::string texturename_;
 };
 
+// Gloss (the paper's 2.1): reflection directions sampled over the same lobe that makes the
+// highlight, each environment lookup filtered to its share of the lobe; their plain average is
+// the reflection, so a uniform environment comes back unchanged at every roughness.
+class GlossySurface : public SurfaceShader {
+public:
+    explicit GlossySurface(const ParamList &p)
+        : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 0.5f)), Ks_(p.getFloat("Ks", 0.5f)),
+          Kr_(p.getFloat("Kr", 1)), roughness_(p.getFloat("roughness", 0.1f)),
+          samples_(std::max(1, int(p.getFloat("samples", 16)))),
+          envname_(p.getString("envname", p.getString("texturename", ""))) {}
+    void shade(ShadingBatch &b, const LightList &lights,
+               const TextureService &textures) const override {
+        Illuminance illum(b, lights, textures);
+        float n = lobeExponent(roughness_);
+        int k = std::max(1, int(std::lround(std::sqrt(float(samples_)))));
+        // Each sample covers about 1/k of the lobe's width in each direction.
+        float share = 2 * lobeHalfWidth(n) / k;
+        for (int i = 0; i < b.size; ++i) {
+            View view(b, i);
+            Color c = b.Cs[i] * (Ka_ * illum.ambient(i) + Kd_ * illum.diffuse(i, view.Nf)) +
+                      Ks_ * illum.specular(i, view.Nf, view.V, roughness_);
+            if (!envname_.empty() && Kr_ != 0) {
+                Vec3 t, bt;
+                frameAround(view.Nf, &t, &bt);
+                uint32_t bits[3];
+                std::memcpy(bits, &b.P[i], sizeof bits);
+                Rng rng(hashValues(bits[0], bits[1], bits[2], 17));
+                Color sum(0.0f);
+                for (int sj = 0; sj < k; ++sj)
+                    for (int si = 0; si < k; ++si) {
+                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k, (sj + rng.uniform()) / k, n);
+                        Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
+                        Vec3 R = glm::reflect(-view.V, H);
+                        if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
+                        Vec3 Rw = glm::normalize(transformVector(b.worldFromCamera, R));
+                        Vec3 u, w;
+                        frameAround(Rw, &u, &w);
+                        float env[3] = {0, 0, 0};
+                        textures.environment(envname_, Rw, u * share, w * share, 3, env);
+                        sum += Color(env[0], env[1], env[2]);
+                    }
+                c += Kr_ * sum / float(k * k);
+            }
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * c;
+        }
+    }
+
+private:
+    float Ka_, Kd_, Ks_, Kr_, roughness_;
+    int samples_;
+    std::string envname_;
+};
+
 }  // namespace
 
 bool isBuiltinSurface(const std::string &name) {
-    static const char *names[] = {"constant", "matte",  "metal",          "shinymetal",
-                                  "plastic",  "paintedplastic", "defaultsurface", "null"};
+    static const char *names[] = {"constant", "matte",          "metal",          "shinymetal",
+                                  "plastic",  "paintedplastic", "defaultsurface", "null",
+                                  "glossy"};
     for (const char *n : names)
         if (name == n) return true;
     return false;
@@ -163,6 +222,7 @@ std::shared_ptr<SurfaceShader> makeSurfaceShader(const std::string &name, const 
     if (name == "shinymetal") return std::make_shared<MetalSurface>(p, true);
     if (name == "plastic") return std::make_shared<PlasticSurface>(p, false);
     if (name == "paintedplastic") return std::make_shared<PlasticSurface>(p, true);
+    if (name == "glossy") return std::make_shared<GlossySurface>(p);
     return nullptr;
 }
 
