@@ -202,12 +202,67 @@ private:
     std::string envname_;
 };
 
+// Translucency (the paper's 2.2): transmitted directions refracted through half vectors of the
+// same lobe, averaged; at roughness 0 the lobe collapses and the transmission is sharp. Without
+// ray tracing what is seen through the surface is the environment map.
+class GlassSurface : public SurfaceShader {
+public:
+    explicit GlassSurface(const ParamList &p)
+        : Kr_(p.getFloat("Kr", 0.1f)), Kt_(p.getFloat("Kt", 0.9f)), ior_(p.getFloat("ior", p.getFloat("eta", 1.5f))),
+          roughness_(p.getFloat("roughness", 0)), samples_(std::max(1, int(p.getFloat("samples", 16)))),
+          envname_(p.getString("envname", p.getString("texturename", ""))) {}
+    void shade(ShadingBatch &b, const LightList &, const TextureService &textures) const override {
+        float n = lobeExponent(roughness_);
+        int k = std::max(1, int(std::lround(std::sqrt(float(samples_)))));
+        float share = roughness_ > 0 ? 2 * lobeHalfWidth(n) / k : 0;
+        for (int i = 0; i < b.size; ++i) {
+            View view(b, i);
+            Color c(0.0f);
+            if (!envname_.empty()) {
+                Vec3 t, bt;
+                frameAround(view.Nf, &t, &bt);
+                uint32_t bits[3];
+                std::memcpy(bits, &b.P[i], sizeof bits);
+                Rng rng(hashValues(bits[0], bits[1], bits[2], 23));
+                Color reflected(0.0f), transmitted(0.0f);
+                auto lookup = [&](Vec3 dir) {
+                    Vec3 w = glm::normalize(transformVector(b.worldFromCamera, dir)), u, v;
+                    frameAround(w, &u, &v);
+                    float env[3] = {0, 0, 0};
+                    textures.environment(envname_, w, u * share, v * share, 3, env);
+                    return Color(env[0], env[1], env[2]);
+                };
+                for (int sj = 0; sj < k; ++sj)
+                    for (int si = 0; si < k; ++si) {
+                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k, (sj + rng.uniform()) / k, n);
+                        Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
+                        Vec3 R = glm::reflect(-view.V, H);
+                        if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
+                        Vec3 T = glm::refract(-view.V, H, 1 / ior_);
+                        reflected += lookup(R);
+                        // Total internal reflection sends the light back: reflect instead.
+                        transmitted += glm::dot(T, T) > 0 ? lookup(T) : lookup(R);
+                    }
+                float inv = 1.0f / float(k * k);
+                c = Kr_ * reflected * inv + Kt_ * transmitted * inv * b.Cs[i];
+            }
+            b.Oi[i] = b.Os[i];
+            b.Ci[i] = b.Os[i] * c;
+        }
+    }
+
+private:
+    float Kr_, Kt_, ior_, roughness_;
+    int samples_;
+    std::string envname_;
+};
+
 }  // namespace
 
 bool isBuiltinSurface(const std::string &name) {
     static const char *names[] = {"constant", "matte",          "metal",          "shinymetal",
                                   "plastic",  "paintedplastic", "defaultsurface", "null",
-                                  "glossy"};
+                                  "glossy",   "glass"};
     for (const char *n : names)
         if (name == n) return true;
     return false;
@@ -223,6 +278,7 @@ std::shared_ptr<SurfaceShader> makeSurfaceShader(const std::string &name, const 
     if (name == "plastic") return std::make_shared<PlasticSurface>(p, false);
     if (name == "paintedplastic") return std::make_shared<PlasticSurface>(p, true);
     if (name == "glossy") return std::make_shared<GlossySurface>(p);
+    if (name == "glass") return std::make_shared<GlassSurface>(p);
     return nullptr;
 }
 

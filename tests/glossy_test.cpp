@@ -30,8 +30,9 @@ std::string latlong(const std::string &name, bool halfBright) {
     return out;
 }
 
-// One point facing the viewer (N = -z, I = +z), shaded by glossy with only its reflection.
-Color reflect(const std::string &env, float roughness, Vec3 N = Vec3(0, 0, -1)) {
+// One point facing the viewer (N = -z, I = +z), shaded by glossy with only its reflection, or
+// by glass with only its transmission.
+Color shadePoint(const std::string &surface, const std::string &env, float roughness, Vec3 N) {
     Diagnostics diag;
     TextureService textures(diag);
     ParamList p;
@@ -41,7 +42,9 @@ Color reflect(const std::string &env, float roughness, Vec3 N = Vec3(0, 0, -1)) 
         q.floats = {v};
         p.params.push_back(q);
     };
-    add("Ka", 0), add("Kd", 0), add("Ks", 0), add("Kr", 1), add("roughness", roughness), add("samples", 64);
+    bool glass = surface == "glass";
+    add("Ka", 0), add("Kd", 0), add("Ks", 0), add("Kr", glass ? 0 : 1), add("Kt", glass ? 1 : 0);
+    add("roughness", roughness), add("samples", 64);
     Param e;
     e.name = "envname";
     e.strings = {env};
@@ -55,8 +58,12 @@ Color reflect(const std::string &env, float roughness, Vec3 N = Vec3(0, 0, -1)) 
     b.u = b.v = b.s = b.t = &zero;
     b.dsdx = b.dtdx = b.dsdy = b.dtdy = &zero;
     b.Cs = &Cs, b.Os = &Os, b.Ci = &Ci, b.Oi = &Oi;
-    makeSurfaceShader("glossy", p)->shade(b, LightList{}, textures);
+    makeSurfaceShader(surface, p)->shade(b, LightList{}, textures);
     return Ci;
+}
+
+Color reflect(const std::string &env, float roughness, Vec3 N = Vec3(0, 0, -1)) {
+    return shadePoint("glossy", env, roughness, N);
 }
 
 }  // namespace
@@ -105,4 +112,19 @@ TEST_CASE("gloss blurs the reflection in proportion to roughness") {
     CHECK(medium > sharp);
     CHECK(rough > medium);
     CHECK(rough < 0.7f);
+}
+
+TEST_CASE("translucency: transmission is sharp at roughness 0, blurred with roughness, energy kept") {
+    std::string uniform = latlong("uniform", false), half = latlong("half", true);
+    for (float r : {0.0f, 0.1f, 0.6f}) {
+        INFO("roughness " << r);
+        CHECK(shadePoint("glass", uniform, r, Vec3(0, 0, -1)).x == Approx(0.7f).epsilon(0.01));
+    }
+    // Seen straight on, the refracted direction is straight through (+z, s = 1/2: the edge between
+    // dark and bright). Tilted, at roughness 0 it stays on one side; rough glass mixes both.
+    Vec3 N = glm::normalize(Vec3(std::sin(0.6f), 0, -std::cos(0.6f)));
+    float sharp = shadePoint("glass", half, 0, N).x, rough = shadePoint("glass", half, 0.6f, N).x;
+    CHECK((sharp < 0.02f || sharp > 0.68f));
+    CHECK(rough > 0.05f);
+    CHECK(rough < 0.65f);
 }
