@@ -13,12 +13,18 @@ namespace penumbra {
 Mat4 cubeFaceCameraFromWorld(int face) {
     const double q = glm::radians(90.0);
     switch (face) {
-        case 0: return glm::rotate(Mat4(1.0), -q, glm::dvec3(0, 1, 0));  // +x
-        case 1: return glm::rotate(Mat4(1.0), q, glm::dvec3(0, 1, 0));   // -x
-        case 2: return glm::rotate(Mat4(1.0), q, glm::dvec3(1, 0, 0));   // +y
-        case 3: return glm::rotate(Mat4(1.0), -q, glm::dvec3(1, 0, 0));  // -y
-        case 4: return Mat4(1.0);                                        // +z
-        default: return glm::rotate(Mat4(1.0), 2 * q, glm::dvec3(0, 1, 0));  // -z
+        case 0:
+            return glm::rotate(Mat4(1.0), -q, glm::dvec3(0, 1, 0));  // +x
+        case 1:
+            return glm::rotate(Mat4(1.0), q, glm::dvec3(0, 1, 0));  // -x
+        case 2:
+            return glm::rotate(Mat4(1.0), q, glm::dvec3(1, 0, 0));  // +y
+        case 3:
+            return glm::rotate(Mat4(1.0), -q, glm::dvec3(1, 0, 0));  // -y
+        case 4:
+            return Mat4(1.0);  // +z
+        default:
+            return glm::rotate(Mat4(1.0), 2 * q, glm::dvec3(0, 1, 0));  // -z
     }
 }
 
@@ -75,10 +81,13 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
     OIIO::ImageSpec config;
     config.attribute("maketx:fileformatname", "tiff");
     std::stringstream log;
-    bool ok = OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxEnvLatl, tmp, out, config, &log);
+    bool ok =
+        OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxEnvLatl, tmp, out, config, &log);
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    if (!ok) diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + OIIO::geterror());
+    if (!ok)
+        diagnostics.warning(
+            where, "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + OIIO::geterror());
     return ok;
 }
 

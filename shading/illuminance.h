@@ -11,16 +11,15 @@ namespace penumbra {
 
 // Per-batch light evaluation, computed once and shared by the lighting functions.
 class Illuminance {
-public:
-    Illuminance(const ShadingBatch &batch, const LightList &lights,
-                const TextureService &textures);
+  public:
+    Illuminance(const ShadingBatch &batch, const LightList &lights, const TextureService &textures);
     Color ambient(int i) const { return ambient_[i]; }
     // Sum of Cl * max(0, Ln . Nf) over non-ambient lights.
     Color diffuse(int i, const Vec3 &Nf) const;
     // Sum of Cl * specularBrdf(Ln, Nf, V, roughness).
     Color specular(int i, const Vec3 &Nf, const Vec3 &V, float roughness) const;
 
-private:
+  private:
     int size_;
     std::vector<Color> ambient_;
     std::vector<std::vector<Vec3>> L_;
@@ -34,9 +33,7 @@ inline float specularLobe(const Vec3 &Ln, const Vec3 &Nf, const Vec3 &V, float r
     return std::pow(c, 1.0f / std::max(roughness, 1e-4f));
 }
 
-inline Vec3 faceforward(const Vec3 &N, const Vec3 &I) {
-    return glm::dot(N, I) > 0 ? -N : N;
-}
+inline Vec3 faceforward(const Vec3 &N, const Vec3 &I) { return glm::dot(N, I) > 0 ? -N : N; }
 
 inline Vec3 safeNormalize(const Vec3 &v) {
     float l = glm::length(v);

@@ -14,7 +14,7 @@ namespace penumbra {
 class TextureService;
 
 class LightShader {
-public:
+  public:
     virtual ~LightShader() = default;
     // Ambient lights have no direction; diffuse() and specular() skip them.
     virtual bool isAmbient() const { return false; }

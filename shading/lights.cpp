@@ -18,7 +18,7 @@ Vec3 pointParam(const ParamList &p, const char *name, Vec3 fallback) {
 }
 
 class AmbientLight : public LightShader {
-public:
+  public:
     explicit AmbientLight(Color c) : color_(c) {}
     bool isAmbient() const override { return true; }
     void illuminate(int n, const Vec3 *, Vec3 *L, Color *Cl,
@@ -27,12 +27,12 @@ public:
         std::fill(Cl, Cl + n, color_);
     }
 
-private:
+  private:
     Color color_;
 };
 
 class DistantLight : public LightShader {
-public:
+  public:
     DistantLight(Color c, Vec3 toLight) : color_(c), toLight_(toLight) {}
     void illuminate(int n, const Vec3 *, Vec3 *L, Color *Cl,
                     const TextureService &) const override {
@@ -40,13 +40,13 @@ public:
         std::fill(Cl, Cl + n, color_);
     }
 
-private:
+  private:
     Color color_;
     Vec3 toLight_;
 };
 
 class PointLight : public LightShader {
-public:
+  public:
     PointLight(Color c, Vec3 from) : color_(c), from_(from) {}
     void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
                     const TextureService &) const override {
@@ -57,7 +57,7 @@ public:
         }
     }
 
-private:
+  private:
     Color color_;
     Vec3 from_;
 };
@@ -70,10 +70,14 @@ float smoothstep(float a, float b, float x) {
 }
 
 class SpotLight : public LightShader {
-public:
+  public:
     SpotLight(Color c, Vec3 from, Vec3 axis, float cone, float delta, float beam)
-        : color_(c), from_(from), axis_(glm::normalize(axis)), cosOuter_(std::cos(cone)),
-          cosInner_(std::cos(cone - delta)), beam_(beam) {}
+        : color_(c),
+          from_(from),
+          axis_(glm::normalize(axis)),
+          cosOuter_(std::cos(cone)),
+          cosInner_(std::cos(cone - delta)),
+          beam_(beam) {}
     void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
                     const TextureService &) const override {
         for (int i = 0; i < n; ++i) {
@@ -90,7 +94,7 @@ public:
         }
     }
 
-private:
+  private:
     Color color_;
     Vec3 from_, axis_;
     float cosOuter_, cosInner_, beam_;
@@ -105,17 +109,22 @@ namespace {
 
 // A light seen through shadow maps: the inner light's Cl times the unoccluded fraction.
 class ShadowedLight : public LightShader {
-public:
+  public:
     ShadowedLight(std::shared_ptr<LightShader> inner, std::vector<std::string> maps,
                   ShadowLookup lookup, const Mat4 &worldFromCamera, Vec3 lightWorld,
                   SourceLocation where)
-        : inner_(std::move(inner)), maps_(std::move(maps)), lookup_(lookup),
-          worldFromCamera_(worldFromCamera), lightWorld_(lightWorld), where_(std::move(where)) {}
+        : inner_(std::move(inner)),
+          maps_(std::move(maps)),
+          lookup_(lookup),
+          worldFromCamera_(worldFromCamera),
+          lightWorld_(lightWorld),
+          where_(std::move(where)) {}
     void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
                     const TextureService &textures) const override {
         inner_->illuminate(n, P, L, Cl, textures);
         std::vector<std::shared_ptr<const ShadowMap>> maps;
-        for (const std::string &m : maps_) maps.push_back(m.empty() ? nullptr : textures.shadowMap(m, where_));
+        for (const std::string &m : maps_)
+            maps.push_back(m.empty() ? nullptr : textures.shadowMap(m, where_));
         for (int i = 0; i < n; ++i) {
             if (Cl[i] == Color(0.0f)) continue;
             Vec3 Pw = transformPoint(worldFromCamera_, P[i]);
@@ -131,7 +140,7 @@ public:
         }
     }
 
-private:
+  private:
     std::shared_ptr<LightShader> inner_;
     std::vector<std::string> maps_;
     ShadowLookup lookup_;
@@ -143,7 +152,8 @@ private:
 }  // namespace
 
 std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const ParamList &p,
-                                             const Mat4 &cameraFromLight, const Mat4 &worldFromCamera,
+                                             const Mat4 &cameraFromLight,
+                                             const Mat4 &worldFromCamera,
                                              const SourceLocation &where) {
     // The shadowed lights are the plain ones seen through their maps.
     bool shadowed = fullName.rfind("shadow", 0) == 0 && fullName != "shadow";
@@ -164,7 +174,8 @@ std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const 
         } else {
             maps.push_back(p.getString("shadowname", ""));
         }
-        Vec3 from = transformPoint(worldFromCamera * cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));
+        Vec3 from =
+            transformPoint(worldFromCamera * cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));
         return std::make_shared<ShadowedLight>(plain, maps, lookup, worldFromCamera, from, where);
     }
     return plain;
@@ -179,8 +190,7 @@ static std::shared_ptr<LightShader> makePlainLight(const std::string &name, cons
     if (name == "distantlight") return std::make_shared<DistantLight>(c, from - to);
     if (name == "pointlight") return std::make_shared<PointLight>(c, from);
     if (name == "spotlight") {
-        return std::make_shared<SpotLight>(c, from, to - from,
-                                           p.getFloat("coneangle", radians(30)),
+        return std::make_shared<SpotLight>(c, from, to - from, p.getFloat("coneangle", radians(30)),
                                            p.getFloat("conedeltaangle", radians(5)),
                                            p.getFloat("beamdistribution", 2));
     }

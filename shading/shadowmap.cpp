@@ -34,7 +34,8 @@ std::shared_ptr<ShadowMap> ShadowMap::load(const std::string &path, std::string 
         return nullptr;
     }
     error->clear();
-    return std::make_shared<ShadowMap>(spec.width, spec.height, std::move(depth), toMat(wc), toMat(ws));
+    return std::make_shared<ShadowMap>(spec.width, spec.height, std::move(depth), toMat(wc),
+                                       toMat(ws));
 }
 
 float ShadowMap::occlusion(const Vec3 &P, const ShadowLookup &lk) const {

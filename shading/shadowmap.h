@@ -18,11 +18,16 @@ struct ShadowLookup {
 };
 
 class ShadowMap {
-public:
+  public:
     // Reads a depth map (zfile or MakeShadow output); empty `error` on success.
     static std::shared_ptr<ShadowMap> load(const std::string &path, std::string *error);
-    ShadowMap(int w, int h, std::vector<float> depth, const Mat4 &cameraFromWorld, const Mat4 &screenFromWorld)
-        : w_(w), h_(h), depth_(std::move(depth)), cameraFromWorld_(cameraFromWorld), screenFromWorld_(screenFromWorld) {}
+    ShadowMap(int w, int h, std::vector<float> depth, const Mat4 &cameraFromWorld,
+              const Mat4 &screenFromWorld)
+        : w_(w),
+          h_(h),
+          depth_(std::move(depth)),
+          cameraFromWorld_(cameraFromWorld),
+          screenFromWorld_(screenFromWorld) {}
 
     // The fraction of the filter region that is nearer to the light than P (world space):
     // 0 lit, 1 in shadow. Taps are stratified and jittered from a hash of P, so the answer is
@@ -32,7 +37,7 @@ public:
     int width() const { return w_; }
     int height() const { return h_; }
 
-private:
+  private:
     int w_, h_;
     std::vector<float> depth_;
     Mat4 cameraFromWorld_, screenFromWorld_;

@@ -13,7 +13,7 @@ namespace penumbra {
 class TextureService;
 
 class SurfaceShader {
-public:
+  public:
     virtual ~SurfaceShader() = default;
     virtual void shade(ShadingBatch &batch, const LightList &lights,
                        const TextureService &textures) const = 0;

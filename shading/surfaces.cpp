@@ -29,7 +29,7 @@ struct View {
 };
 
 class ConstantSurface : public SurfaceShader {
-public:
+  public:
     void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
         for (int i = 0; i < b.size; ++i) {
             b.Oi[i] = b.Os[i];
@@ -40,7 +40,7 @@ public:
 
 // "null": writes nothing visible but stays opaque, so depth passes see the geometry.
 class NullSurface : public SurfaceShader {
-public:
+  public:
     void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
         for (int i = 0; i < b.size; ++i) {
             b.Oi[i] = b.Os[i];
@@ -50,7 +50,7 @@ public:
 };
 
 class DefaultSurface : public SurfaceShader {
-public:
+  public:
     explicit DefaultSurface(const ParamList &p)
         : Ka_(p.getFloat("Ka", 0.2f)), Kd_(p.getFloat("Kd", 0.8f)) {}
     void shade(ShadingBatch &b, const LightList &, const TextureService &) const override {
@@ -61,12 +61,12 @@ public:
         }
     }
 
-private:
+  private:
     float Ka_, Kd_;
 };
 
 class MatteSurface : public SurfaceShader {
-public:
+  public:
     explicit MatteSurface(const ParamList &p)
         : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 1)) {}
     void shade(ShadingBatch &b, const LightList &lights,
@@ -76,18 +76,21 @@ public:
         for (int i = 0; i < b.size; ++i) {
             View view(b, i);
             b.Oi[i] = b.Os[i];
-            b.Ci[i] = b.Os[i] * b.Cs[i] * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf));
+            b.Ci[i] =
+                b.Os[i] * b.Cs[i] * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf));
         }
     }
 
-private:
+  private:
     float Ka_, Kd_;
 };
 
 class MetalSurface : public SurfaceShader {
-public:
+  public:
     MetalSurface(const ParamList &p, bool shiny)
-        : Ka_(p.getFloat("Ka", 1)), Ks_(p.getFloat("Ks", 1)), Kr_(p.getFloat("Kr", 1)),
+        : Ka_(p.getFloat("Ka", 1)),
+          Ks_(p.getFloat("Ks", 1)),
+          Kr_(p.getFloat("Kr", 1)),
           roughness_(p.getFloat("roughness", 0.1f)),
           texturename_(shiny ? p.getString("texturename", "") : "") {}
     void shade(ShadingBatch &b, const LightList &lights,
@@ -108,15 +111,17 @@ public:
         }
     }
 
-private:
+  private:
     float Ka_, Ks_, Kr_, roughness_;
     std::string texturename_;
 };
 
 class PlasticSurface : public SurfaceShader {
-public:
+  public:
     PlasticSurface(const ParamList &p, bool painted)
-        : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 0.5f)), Ks_(p.getFloat("Ks", 0.5f)),
+        : Ka_(p.getFloat("Ka", 1)),
+          Kd_(p.getFloat("Kd", 0.5f)),
+          Ks_(p.getFloat("Ks", 0.5f)),
           roughness_(p.getFloat("roughness", 0.1f)),
           specularcolor_(colorParam(p, "specularcolor", Color(1.0f))),
           texturename_(painted ? p.getString("texturename", "") : "") {}
@@ -131,18 +136,18 @@ public:
             Color Ct = b.Cs[i];
             if (!texturename_.empty()) {
                 float tex[3] = {1, 1, 1};
-                if (textures.texture(texturename_, b.s[i], b.t[i], b.dsdx[i], b.dtdx[i],
-                                     b.dsdy[i], b.dtdy[i], 3, tex))
+                if (textures.texture(texturename_, b.s[i], b.t[i], b.dsdx[i], b.dtdx[i], b.dsdy[i],
+                                     b.dtdy[i], 3, tex))
                     Ct *= Color(tex[0], tex[1], tex[2]);
             }
             b.Oi[i] = b.Os[i];
-            b.Ci[i] = b.Os[i] * (Ct * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf)) +
-                                 specularcolor[i] * Ks[i] *
-                                     illum.specular(i, view.Nf, view.V, roughness[i]));
+            b.Ci[i] = b.Os[i] *
+                      (Ct * (Ka[i] * illum.ambient(i) + Kd[i] * illum.diffuse(i, view.Nf)) +
+                       specularcolor[i] * Ks[i] * illum.specular(i, view.Nf, view.V, roughness[i]));
         }
     }
 
-private:
+  private:
     float Ka_, Kd_, Ks_, roughness_;
     Color specularcolor_;
     std::string texturename_;
@@ -152,10 +157,13 @@ private:
 // highlight, each environment lookup filtered to its share of the lobe; their plain average is
 // the reflection, so a uniform environment comes back unchanged at every roughness.
 class GlossySurface : public SurfaceShader {
-public:
+  public:
     explicit GlossySurface(const ParamList &p)
-        : Ka_(p.getFloat("Ka", 1)), Kd_(p.getFloat("Kd", 0.5f)), Ks_(p.getFloat("Ks", 0.5f)),
-          Kr_(p.getFloat("Kr", 1)), roughness_(p.getFloat("roughness", 0.1f)),
+        : Ka_(p.getFloat("Ka", 1)),
+          Kd_(p.getFloat("Kd", 0.5f)),
+          Ks_(p.getFloat("Ks", 0.5f)),
+          Kr_(p.getFloat("Kr", 1)),
+          roughness_(p.getFloat("roughness", 0.1f)),
           samples_(std::max(1, int(p.getFloat("samples", 16)))),
           envname_(p.getString("envname", p.getString("texturename", ""))) {}
     void shade(ShadingBatch &b, const LightList &lights,
@@ -178,7 +186,8 @@ public:
                 Color sum(0.0f);
                 for (int sj = 0; sj < k; ++sj)
                     for (int si = 0; si < k; ++si) {
-                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k, (sj + rng.uniform()) / k, n);
+                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k,
+                                                      (sj + rng.uniform()) / k, n);
                         Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
                         Vec3 R = glm::reflect(-view.V, H);
                         if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
@@ -196,7 +205,7 @@ public:
         }
     }
 
-private:
+  private:
     float Ka_, Kd_, Ks_, Kr_, roughness_;
     int samples_;
     std::string envname_;
@@ -206,10 +215,13 @@ private:
 // same lobe, averaged; at roughness 0 the lobe collapses and the transmission is sharp. Without
 // ray tracing what is seen through the surface is the environment map.
 class GlassSurface : public SurfaceShader {
-public:
+  public:
     explicit GlassSurface(const ParamList &p)
-        : Kr_(p.getFloat("Kr", 0.1f)), Kt_(p.getFloat("Kt", 0.9f)), ior_(p.getFloat("ior", p.getFloat("eta", 1.5f))),
-          roughness_(p.getFloat("roughness", 0)), samples_(std::max(1, int(p.getFloat("samples", 16)))),
+        : Kr_(p.getFloat("Kr", 0.1f)),
+          Kt_(p.getFloat("Kt", 0.9f)),
+          ior_(p.getFloat("ior", p.getFloat("eta", 1.5f))),
+          roughness_(p.getFloat("roughness", 0)),
+          samples_(std::max(1, int(p.getFloat("samples", 16)))),
           envname_(p.getString("envname", p.getString("texturename", ""))) {}
     void shade(ShadingBatch &b, const LightList &, const TextureService &textures) const override {
         float n = lobeExponent(roughness_);
@@ -234,7 +246,8 @@ public:
                 };
                 for (int sj = 0; sj < k; ++sj)
                     for (int si = 0; si < k; ++si) {
-                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k, (sj + rng.uniform()) / k, n);
+                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k,
+                                                      (sj + rng.uniform()) / k, n);
                         Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
                         Vec3 R = glm::reflect(-view.V, H);
                         if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
@@ -251,7 +264,7 @@ public:
         }
     }
 
-private:
+  private:
     float Kr_, Kt_, ior_, roughness_;
     int samples_;
     std::string envname_;

@@ -28,14 +28,15 @@ std::string TextureService::resolve(const std::string &name) const {
 }
 
 std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &name,
-                                                          const SourceLocation &where) const {
+                                                           const SourceLocation &where) const {
     std::lock_guard lock(shadowMutex_);
     if (auto it = shadowMaps_.find(name); it != shadowMaps_.end()) return it->second;
     std::shared_ptr<const ShadowMap> map;
     std::string path = resolve(name);
     if (path.empty()) {
-        diagnostics_.warningOnce("shadow:" + name, where,
-                                 "cannot find shadow map \"" + name + "\"; the light is unshadowed");
+        diagnostics_.warningOnce(
+            "shadow:" + name, where,
+            "cannot find shadow map \"" + name + "\"; the light is unshadowed");
     } else {
         std::string error;
         map = ShadowMap::load(path, &error);
@@ -54,12 +55,11 @@ bool TextureService::texture(const std::string &name, float s, float t, float ds
     }
     OIIO::TextureOpt opt;
     opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-    bool ok = system_->texture(OIIO::ustring(path), opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels,
-                               out);
+    bool ok =
+        system_->texture(OIIO::ustring(path), opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels, out);
     if (!ok) {
         std::string err = system_->geterror();
-        diagnostics_.warningOnce("texture:" + name,
-                                 "cannot read texture \"" + name + "\": " + err);
+        diagnostics_.warningOnce("texture:" + name, "cannot read texture \"" + name + "\": " + err);
     }
     return ok;
 }

@@ -21,7 +21,7 @@ OIIO_NAMESPACE_END
 namespace penumbra {
 
 class TextureService {
-public:
+  public:
     TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {});
     ~TextureService();
     TextureService(const TextureService &) = delete;
@@ -36,9 +36,10 @@ public:
     std::string resolve(const std::string &name) const;
     // A shadow map by name, read once; nullptr (after one warning) when the file is missing.
     // A file that is not a shadow map is an error at `where` (the light that asked for it).
-    std::shared_ptr<const ShadowMap> shadowMap(const std::string &name, const SourceLocation &where) const;
+    std::shared_ptr<const ShadowMap> shadowMap(const std::string &name,
+                                               const SourceLocation &where) const;
 
-private:
+  private:
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;
     OIIO::TextureSystem *system_;

@@ -27,7 +27,8 @@ fs::path scratch() {
 Run run(const std::string &args, const std::string &rib = "") {
     fs::path dir = scratch();
     if (!rib.empty()) std::ofstream(dir / "in.rib") << rib;
-    std::string cmd = "cd " + dir.string() + " && " + PENUMBRA_BINARY + " " + args + " 2> err.txt > /dev/null";
+    std::string cmd =
+        "cd " + dir.string() + " && " + PENUMBRA_BINARY + " " + args + " 2> err.txt > /dev/null";
     int status = std::system(cmd.c_str());
     std::ifstream e(dir / "err.txt");
     std::stringstream s;
@@ -60,7 +61,8 @@ TEST_CASE("bad input: exit 1, a FILE:LINE error, and no image left behind") {
         {"WorldBegin\n\"unterminated", "in.rib:8: error"},
         {"WorldBegin\nColor [1 0 0\nWorldEnd", "in.rib:8: error"},
         {"WorldBegin\nSphere 1 -1 1 nan\nWorldEnd", "in.rib:8: error"},
-        {"WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 0 1 0] \"Cs\" [1 0 0 1 0 0]\nWorldEnd", "in.rib:8: error"},
+        {"WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 0 1 0] \"Cs\" [1 0 0 1 0 0]\nWorldEnd",
+         "in.rib:8: error"},
         {"WorldBegin\nAttributeBegin\nWorldEnd", "in.rib:9: error"},
         {"WorldBegin\nReadArchive \"missing.rib\"\nWorldEnd", "in.rib:8: error"},
         {"WorldBegin\nSurface \"plastic\" \"Kd\"\nWorldEnd", "in.rib:8: error"},

@@ -63,8 +63,8 @@ TEST_CASE("bow-tie quads cover their two lobes; degenerate quads cover nothing")
             in += insideQuad(a, b, c, d, Vec2(x, y));
         }
     CHECK(double(in) / total == Approx(0.5).epsilon(0.03));  // two lobes of area 4 each of 16
-    CHECK(insideQuad(a, b, c, d, Vec2(0.5f, 2)));   // left lobe
-    CHECK(!insideQuad(a, b, c, d, Vec2(2, 0.5f)));  // between the lobes
+    CHECK(insideQuad(a, b, c, d, Vec2(0.5f, 2)));            // left lobe
+    CHECK(!insideQuad(a, b, c, d, Vec2(2, 0.5f)));           // between the lobes
     Vec2 p(1, 1);
     CHECK(!insideQuad(p, p, p, p, p));
     CHECK(!insideQuad(Vec2(0, 0), Vec2(1, 1), Vec2(2, 2), Vec2(3, 3), Vec2(1.5f, 1.5f)));

@@ -110,10 +110,11 @@ TEST_CASE("the error falls at least as fast as N^-0.75") {
         for (uint64_t seed = 1; seed <= 6; ++seed) {
             SampleSet set = makeSamples(W, H, n, false, false, seed);
             Hider hider(HiderSettings{}, set);
-            // The triangle under y = 0.37 x + 5.3 over the frame, as one quad (a degenerate corner).
+            // The triangle under y = 0.37 x + 5.3 over the frame, as one quad (a degenerate
+            // corner).
             struct Tri {
-                std::vector<Vec3> P{Vec3(-1, -10, 2), Vec3(40, -10, 2), Vec3(-1, 0.37f * -1 + 5.3f, 2),
-                                    Vec3(40, 0.37f * 40 + 5.3f, 2)};
+                std::vector<Vec3> P{Vec3(-1, -10, 2), Vec3(40, -10, 2),
+                                    Vec3(-1, 0.37f * -1 + 5.3f, 2), Vec3(40, 0.37f * 40 + 5.3f, 2)};
                 std::vector<Color> C = std::vector<Color>(4, Color(1.0f));
             } tri;
             MicroGrid g;

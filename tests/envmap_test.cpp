@@ -35,8 +35,8 @@ TEST_CASE("MakeCubeFaceEnvironment: every axis direction looks up its own face")
     std::string out = (dir / "cube.env").string();
     REQUIRE(makeCubeFaceEnvironment(faces, out, 90, diag, {"t.rib", 1}));
     TextureService textures(diag);
-    const Vec3 axes[6] = {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0),
-                          Vec3(0, -1, 0), Vec3(0, 0, 1), Vec3(0, 0, -1)};
+    const Vec3 axes[6] = {Vec3(1, 0, 0),  Vec3(-1, 0, 0), Vec3(0, 1, 0),
+                          Vec3(0, -1, 0), Vec3(0, 0, 1),  Vec3(0, 0, -1)};
     for (int k = 0; k < 6; ++k) {
         float c[3] = {0, 0, 0};
         REQUIRE(textures.environment(out, axes[k], Vec3(0.0f), Vec3(0.0f), 3, c));

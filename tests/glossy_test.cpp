@@ -76,7 +76,8 @@ TEST_CASE("white furnace: a uniform environment comes back unchanged at every ro
         CHECK(c.x == Approx(0.7f).epsilon(0.01));
         CHECK(c.z == Approx(0.7f).epsilon(0.01));
         // Grazing normals too (lobe directions below the surface fold back above it).
-        CHECK(reflect(env, r, glm::normalize(Vec3(0.9f, 0, -0.2f))).y == Approx(0.7f).epsilon(0.01));
+        CHECK(reflect(env, r, glm::normalize(Vec3(0.9f, 0, -0.2f))).y ==
+              Approx(0.7f).epsilon(0.01));
     }
 }
 
@@ -114,7 +115,8 @@ TEST_CASE("gloss blurs the reflection in proportion to roughness") {
     CHECK(rough < 0.7f);
 }
 
-TEST_CASE("translucency: transmission is sharp at roughness 0, blurred with roughness, energy kept") {
+TEST_CASE(
+    "translucency: transmission is sharp at roughness 0, blurred with roughness, energy kept") {
     std::string uniform = latlong("uniform", false), half = latlong("half", true);
     for (float r : {0.0f, 0.1f, 0.6f}) {
         INFO("roughness " << r);

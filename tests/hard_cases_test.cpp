@@ -22,28 +22,36 @@ void checkFinite(const Film &film) {
 
 }  // namespace
 
-TEST_CASE("a floor through the eye plane, moving and defocused, keeps the ground and draws nothing behind") {
+TEST_CASE(
+    "a floor through the eye plane, moving and defocused, keeps the ground and draws nothing "
+    "behind") {
     std::string rib =
         "Format 64 48 1\nPixelSamples 3 3\nShutter 0 1\nProjection \"perspective\" \"fov\" 60\n"
-        "Clipping 0.1 1000\nDepthOfField 2 0.2 3\nRotate 10 1 0 0\nWorldBegin\nSurface \"constant\"\n"
+        "Clipping 0.1 1000\nDepthOfField 2 0.2 3\nRotate 10 1 0 0\nWorldBegin\nSurface "
+        "\"constant\"\n"
         "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0.5 0 2\nMotionEnd\n"
         "Polygon \"P\" [-500 -1 -500  500 -1 -500  500 -1 500  -500 -1 500]\n"
         // A card behind the camera that must never show.
-        "AttributeBegin\nColor [1 0 0]\nPolygon \"P\" [-5 -5 -2  5 -5 -2  5 5 -2  -5 5 -2]\nAttributeEnd\n"
+        "AttributeBegin\nColor [1 0 0]\nPolygon \"P\" [-5 -5 -2  5 -5 -2  5 5 -2  -5 5 "
+        "-2]\nAttributeEnd\n"
         "WorldEnd\n";
     FrameResult r = test::renderRib(rib);
     checkFinite(*r.film);
     for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, 47)[3] == Approx(1));
     for (int y = 0; y < 48; ++y)
-        for (int x = 0; x < 64; ++x) CHECK(r.film->pixel(x, y)[1] == Approx(r.film->pixel(x, y)[0]));
+        for (int x = 0; x < 64; ++x)
+            CHECK(r.film->pixel(x, y)[1] == Approx(r.film->pixel(x, y)[0]));
 }
 
 TEST_CASE("fstop 0.5 on near geometry: a huge circle of confusion stays finite and keeps energy") {
     // A small constant disk far out of focus; its alpha still sums to its in-focus area.
     auto render = [](const char *dof) {
-        std::string rib = std::string("Format 96 96 1\nPixelSamples 8 8\nPixelFilter \"box\" 1 1\n"
-                                      "Projection \"perspective\" \"fov\" 60\n") + dof +
-                          "WorldBegin\nSurface \"constant\"\nTranslate 0 0 0.5\nDisk 0 0.02 360\nWorldEnd\n";
+        std::string rib =
+            std::string(
+                "Format 96 96 1\nPixelSamples 8 8\nPixelFilter \"box\" 1 1\n"
+                "Projection \"perspective\" \"fov\" 60\n") +
+            dof +
+            "WorldBegin\nSurface \"constant\"\nTranslate 0 0 0.5\nDisk 0 0.02 360\nWorldEnd\n";
         return test::renderRib(rib);
     };
     FrameResult sharp = render(""), blurred = render("DepthOfField 0.5 0.1 10\n");
@@ -73,9 +81,11 @@ TEST_CASE("an object crossing the whole frame during the shutter") {
 
 TEST_CASE("micropolygons exactly on the focal plane render as with a pinhole") {
     auto render = [](const char *dof) {
-        std::string rib = std::string("Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
-                                      "Projection \"perspective\" \"fov\" 60\n") + dof +
-                          "WorldBegin\nSurface \"constant\"\nTranslate 0 0 4\nDisk 0 1 360\nWorldEnd\n";
+        std::string rib =
+            std::string(
+                "Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
+                "Projection \"perspective\" \"fov\" 60\n") +
+            dof + "WorldBegin\nSurface \"constant\"\nTranslate 0 0 4\nDisk 0 1 360\nWorldEnd\n";
         return test::renderRib(rib);
     };
     FrameResult pin = render(""), focused = render("DepthOfField 1 1 4\n");
@@ -89,8 +99,10 @@ TEST_CASE("micropolygons exactly on the focal plane render as with a pinhole") {
 TEST_CASE("coordinates of 1e6 render like coordinates near the origin") {
     auto render = [](double offset) {
         std::ostringstream rib;
-        rib << "Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nProjection \"perspective\" \"fov\" 60\n"
-            << "Translate 0 0 4\nTranslate " << -offset << " 0 " << -offset << "\nWorldBegin\nSurface \"constant\"\n"
+        rib << "Format 64 64 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nProjection "
+               "\"perspective\" \"fov\" 60\n"
+            << "Translate 0 0 4\nTranslate " << -offset << " 0 " << -offset
+            << "\nWorldBegin\nSurface \"constant\"\n"
             << "Translate " << offset << " 0 " << offset << "\nSphere 1 -1 1 360\nWorldEnd\n";
         return test::renderRib(rib.str());
     };
@@ -102,7 +114,8 @@ TEST_CASE("coordinates of 1e6 render like coordinates near the origin") {
 TEST_CASE("samples exactly on shared edges are counted once") {
     // No jitter: samples sit at stratum centres, x = k + 0.25 and k + 0.75; two squares share the
     // edge x = 8.25, exactly under a column of samples.
-    std::string rib = test::orthoHeader(16, 8, 2) + "Hider \"hidden\" \"jitter\" [0]\n"
+    std::string rib = test::orthoHeader(16, 8, 2) +
+                      "Hider \"hidden\" \"jitter\" [0]\n"
                       "WorldBegin\nSurface \"constant\"\nOpacity [0.5 0.5 0.5]\n"
                       "Polygon \"P\" [2.25 0 1  8.25 0 1  8.25 8 1  2.25 8 1]\n"
                       "Polygon \"P\" [8.25 0 1  14.25 0 1  14.25 8 1  8.25 8 1]\nWorldEnd\n";

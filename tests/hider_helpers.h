@@ -16,7 +16,8 @@ struct MovingQuad {
     MovingQuad(std::vector<float> t, const std::vector<Vec4> &rects, float z)
         : times(std::move(t)), Ci(4, Color(1.0f)), Oi(4, Color(1.0f)) {
         for (const Vec4 &r : rects)
-            keys.push_back({Vec3(r.x, r.y, z), Vec3(r.z, r.y, z), Vec3(r.x, r.w, z), Vec3(r.z, r.w, z)});
+            keys.push_back(
+                {Vec3(r.x, r.y, z), Vec3(r.z, r.y, z), Vec3(r.x, r.w, z), Vec3(r.z, r.w, z)});
     }
     MicroGrid grid() const {
         MicroGrid g;
@@ -56,7 +57,8 @@ inline std::vector<double> profile(const Hider &h, int axis) {
     int w = S.rect.width(), hh = S.rect.height();
     std::vector<double> cov = pixelCoverage(h), out(axis == 0 ? w : hh, 0.0);
     for (int y = 0; y < hh; ++y)
-        for (int x = 0; x < w; ++x) out[axis == 0 ? x : y] += cov[size_t(y) * w + x] / (axis == 0 ? hh : w);
+        for (int x = 0; x < w; ++x)
+            out[axis == 0 ? x : y] += cov[size_t(y) * w + x] / (axis == 0 ? hh : w);
     return out;
 }
 

@@ -13,7 +13,8 @@ struct Square {
     std::vector<Color> Ci, Oi;
     Square(float x0, float y0, float x1, float y1, float z, Color c = Color(1.0f), float o = 1)
         : P{Vec3(x0, y0, z), Vec3(x1, y0, z), Vec3(x0, y1, z), Vec3(x1, y1, z)},
-          Ci(4, c * o), Oi(4, Color(o)) {}
+          Ci(4, c * o),
+          Oi(4, Color(o)) {}
     MicroGrid grid() const {
         MicroGrid g;
         g.nu = g.nv = 1;
@@ -70,7 +71,7 @@ TEST_CASE("the nearer surface wins; transparency composites in depth order") {
         const float *c = hider.color(i);
         CHECK(c[0] == Approx(0.5f));  // red seen through half-opaque green
         CHECK(c[1] == Approx(0.5f));
-        CHECK(c[2] == 0);             // behind the opaque red
+        CHECK(c[2] == 0);  // behind the opaque red
         CHECK(hider.alpha(i) == Approx(1));
     }
 }

@@ -72,9 +72,9 @@ TEST_CASE("parser groups arguments into requests and rejects broken arrays") {
         return -1;
     };
     CHECK(lineOf("Color [1 0 0\nSphere 1 -1 1 360") == 1);  // unterminated array
-    CHECK(lineOf("Color\n]") == 2);                          // unbalanced bracket
-    CHECK(lineOf("\n[1 2]") == 2);                           // value without a request
-    CHECK(lineOf("Color [1 \"a\"]") == 1);                   // mixed array
+    CHECK(lineOf("Color\n]") == 2);                         // unbalanced bracket
+    CHECK(lineOf("\n[1 2]") == 2);                          // value without a request
+    CHECK(lineOf("Color [1 \"a\"]") == 1);                  // mixed array
 }
 
 TEST_CASE("ReadArchive: missing and recursive archives are errors, gzip is read") {

@@ -29,7 +29,8 @@ TEST_CASE("a moving square keeps its area to 0.5%") {
     for (Vec2 d : {Vec2(40, 0), Vec2(0, 25), Vec2(33, 21)}) {
         SampleSet set = makeSamples(80, 48, 16, true, false, 3);
         Hider hider(HiderSettings{}, set);
-        MovingQuad sq({0, 1}, {Vec4(10, 10, 20, 20), Vec4(10 + d.x, 10 + d.y, 20 + d.x, 20 + d.y)}, 3);
+        MovingQuad sq({0, 1}, {Vec4(10, 10, 20, 20), Vec4(10 + d.x, 10 + d.y, 20 + d.x, 20 + d.y)},
+                      3);
         hider.insert(sq.grid());
         hider.resolve();
         double area = 0;
@@ -42,8 +43,9 @@ TEST_CASE("stop-start motion gives the time-weighted coverage") {
     // Still for the first half of the shutter, then L moves from 16 to 48.
     SampleSet set = makeSamples(64, 8, 8, true, false, 5);
     Hider hider(HiderSettings{}, set);
-    MovingQuad edge({0, 0.5f, 1}, {Vec4(16, -10, 1000, 100), Vec4(16, -10, 1000, 100),
-                                   Vec4(48, -10, 1000, 100)}, 2);
+    MovingQuad edge({0, 0.5f, 1},
+                    {Vec4(16, -10, 1000, 100), Vec4(16, -10, 1000, 100), Vec4(48, -10, 1000, 100)},
+                    2);
     hider.insert(edge.grid());
     hider.resolve();
     std::vector<double> col = profile(hider, 0);
@@ -98,7 +100,8 @@ TEST_CASE("moving micropolygons are tested only where their time can reach") {
 }
 
 TEST_CASE("static geometry under an open shutter covers what it covers with a closed one") {
-    SampleSet moving = makeSamples(32, 32, 4, true, false, 2), still = makeSamples(32, 32, 4, false, false, 2);
+    SampleSet moving = makeSamples(32, 32, 4, true, false, 2),
+              still = makeSamples(32, 32, 4, false, false, 2);
     Hider a(HiderSettings{}, moving), b(HiderSettings{}, still);
     MovingQuad sq({0}, {Vec4(5.3f, 6.1f, 25.7f, 20.2f)}, 2);
     a.insert(sq.grid());

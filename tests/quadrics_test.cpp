@@ -24,7 +24,8 @@ TEST_CASE("sphere points lie on the sphere and normals point outward") {
     auto s = makeQuadric(QuadricKind::Sphere, {2, -2, 2, 360});
     forGrid(*s, [](Vec2 uv, Vec3 P, Vec3 N) {
         CHECK(glm::length(P) == Approx(2).margin(1e-5));
-        if (uv.y > 0 && uv.y < 1) CHECK(glm::dot(glm::normalize(N), P / 2.0f) == Approx(1).margin(1e-4));
+        if (uv.y > 0 && uv.y < 1)
+            CHECK(glm::dot(glm::normalize(N), P / 2.0f) == Approx(1).margin(1e-4));
     });
     // Sweep and z range: zmin/zmax clip phi, thetamax ends the sweep.
     auto cut = makeQuadric(QuadricKind::Sphere, {1, -0.5f, 0.5f, 90});
@@ -40,7 +41,8 @@ TEST_CASE("cylinder, cone, disk, paraboloid, hyperboloid and torus match their e
     forGrid(*makeQuadric(QuadricKind::Cylinder, {1.5f, -1, 2, 360}), [](Vec2 uv, Vec3 P, Vec3 N) {
         CHECK(std::hypot(P.x, P.y) == Approx(1.5f).margin(1e-5));
         CHECK(P.z == Approx(-1 + 3 * uv.y).margin(1e-5));
-        CHECK(glm::dot(glm::normalize(N), glm::normalize(Vec3(P.x, P.y, 0))) == Approx(1).margin(1e-4));
+        CHECK(glm::dot(glm::normalize(N), glm::normalize(Vec3(P.x, P.y, 0))) ==
+              Approx(1).margin(1e-4));
     });
     forGrid(*makeQuadric(QuadricKind::Cone, {2, 1, 360}), [](Vec2, Vec3 P, Vec3 N) {
         CHECK(std::hypot(P.x, P.y) == Approx(1 - P.z / 2).margin(1e-5));
@@ -66,11 +68,12 @@ TEST_CASE("cylinder, cone, disk, paraboloid, hyperboloid and torus match their e
             CHECK(std::abs(glm::dot(glm::normalize(N), g)) == Approx(1).margin(1e-4));
         }
     });
-    forGrid(*makeQuadric(QuadricKind::Hyperboloid, {1, 0, -1, 1, 1, 1, 360}), [](Vec2, Vec3 P, Vec3) {
-        // The line (1,0,-1)-(1,1,1) swept about z: r^2 = 1 + ((z+1)/2)^2
-        float t = (P.z + 1) / 2;
-        CHECK(P.x * P.x + P.y * P.y == Approx(1 + t * t).margin(1e-4));
-    });
+    forGrid(*makeQuadric(QuadricKind::Hyperboloid, {1, 0, -1, 1, 1, 1, 360}),
+            [](Vec2, Vec3 P, Vec3) {
+                // The line (1,0,-1)-(1,1,1) swept about z: r^2 = 1 + ((z+1)/2)^2
+                float t = (P.z + 1) / 2;
+                CHECK(P.x * P.x + P.y * P.y == Approx(1 + t * t).margin(1e-4));
+            });
     forGrid(*makeQuadric(QuadricKind::Torus, {2, 0.5f, 0, 360, 360}), [](Vec2, Vec3 P, Vec3 N) {
         float r = std::hypot(P.x, P.y);
         CHECK((r - 2) * (r - 2) + P.z * P.z == Approx(0.25f).margin(1e-4));
@@ -83,7 +86,8 @@ TEST_CASE("cylinder, cone, disk, paraboloid, hyperboloid and torus match their e
 TEST_CASE("bicubic Bezier patch interpolates its corners and the bilinear patch is linear") {
     Vec3 cp[16];
     for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i) cp[j * 4 + i] = Vec3(i, j, (i == 1 || i == 2) && (j == 1 || j == 2) ? 1 : 0);
+        for (int i = 0; i < 4; ++i)
+            cp[j * 4 + i] = Vec3(i, j, (i == 1 || i == 2) && (j == 1 || j == 2) ? 1 : 0);
     Basis b = Basis::bezier();
     auto patch = makeBicubicPatch(cp, b, b);
     Vec2 uv[3] = {Vec2(0, 0), Vec2(1, 1), Vec2(0.5f, 0.5f)};

@@ -26,12 +26,13 @@ TEST_CASE("a sphere split many times lets no background sample through") {
     for (const char *view : {"Projection \"perspective\" \"fov\" 40\n",
                              "Projection \"orthographic\"\nScreenWindow -0.9 0.9 -0.9 0.9\n"}) {
         INFO(view);
-        std::string rib = std::string("Format 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n") +
-                          view + "Option \"limits\" \"gridsize\" [16]\n"
-                          "WorldBegin\nSurface \"constant\"\nShadingRate 0.5\n"
-                          "AttributeBegin\nColor [1 0 0]\nTranslate 0 0 20\n"
-                          "Polygon \"P\" [-50 -50 0 50 -50 0 50 50 0 -50 50 0]\nAttributeEnd\n"
-                          "Color [1 1 1]\nTranslate 0 0 2.2\nRotate 33 1 1 0\nSphere 1 -1 1 360\nWorldEnd\n";
+        std::string rib =
+            std::string("Format 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n") + view +
+            "Option \"limits\" \"gridsize\" [16]\n"
+            "WorldBegin\nSurface \"constant\"\nShadingRate 0.5\n"
+            "AttributeBegin\nColor [1 0 0]\nTranslate 0 0 20\n"
+            "Polygon \"P\" [-50 -50 0 50 -50 0 50 50 0 -50 50 0]\nAttributeEnd\n"
+            "Color [1 1 1]\nTranslate 0 0 2.2\nRotate 33 1 1 0\nSphere 1 -1 1 360\nWorldEnd\n";
         FrameResult r = test::renderRib(rib);
         REQUIRE(r.stats.grids > 100);
         // Pixels well inside the silhouette: green must be exactly 1 (white, no red).
@@ -80,7 +81,8 @@ TEST_CASE("the same seed gives a bit-identical image on 1 and 2 threads") {
 TEST_CASE("geometry crossing the eye plane keeps the ground under the camera") {
     // A huge floor passing under the camera, with a near clip: the bottom of the frame is floor.
     std::string rib =
-        "Format 64 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 60\nClipping 0.1 1000\n"
+        "Format 64 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 60\nClipping 0.1 "
+        "1000\n"
         "Rotate 10 1 0 0\nWorldBegin\nSurface \"constant\"\n"
         "Polygon \"P\" [-500 -1 -500  500 -1 -500  500 -1 500  -500 -1 500]\nWorldEnd\n";
     FrameResult r = test::renderRib(rib);
@@ -89,8 +91,10 @@ TEST_CASE("geometry crossing the eye plane keeps the ground under the camera") {
 }
 
 TEST_CASE("CropWindow renders only its part of the frame") {
-    std::string rib = test::orthoHeader(40, 20, 2) + "CropWindow 0.25 0.75 0.5 1\n"
-                      "WorldBegin\nSurface \"constant\"\nPolygon \"P\" [-10 -10 1 50 -10 1 50 30 1 -10 30 1]\nWorldEnd\n";
+    std::string rib = test::orthoHeader(40, 20, 2) +
+                      "CropWindow 0.25 0.75 0.5 1\n"
+                      "WorldBegin\nSurface \"constant\"\nPolygon \"P\" [-10 -10 1 50 -10 1 50 30 1 "
+                      "-10 30 1]\nWorldEnd\n";
     FrameResult r = test::renderRib(rib);
     for (int y = 0; y < 20; ++y)
         for (int x = 0; x < 40; ++x) {

@@ -77,7 +77,8 @@ TEST_CASE("motion blocks make keys; static keys collapse; wrong counts are error
 
 TEST_CASE("deformation motion keys the shapes") {
     auto scenes = parseScenes(
-        "WorldBegin\nMotionBegin [0 1]\nSphere 1 -1 1 360\nSphere 2 -2 2 360\nMotionEnd\nWorldEnd\n");
+        "WorldBegin\nMotionBegin [0 1]\nSphere 1 -1 1 360\nSphere 2 -2 2 "
+        "360\nMotionEnd\nWorldEnd\n");
     const Primitive &p = scenes[0]->primitives.at(0);
     CHECK(p.shapes.size() == 2);
     CHECK(p.times.size() == 2);

@@ -86,7 +86,8 @@ TEST_CASE("Sobol points: the first two dimensions form a (0,2)-sequence; scrambl
         }
         CHECK(cells.size() == 64);
         std::set<int> strata;
-        for (uint32_t i = 0; i < 64; ++i) strata.insert(int(bitsToFloat(owenScramble(sobolBits(i, 2), seed)) * 64));
+        for (uint32_t i = 0; i < 64; ++i)
+            strata.insert(int(bitsToFloat(owenScramble(sobolBits(i, 2), seed)) * 64));
         CHECK(strata.size() == 64);
     }
     CHECK_FALSE(sobolSupports(3, 3));

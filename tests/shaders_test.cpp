@@ -10,7 +10,8 @@ namespace {
 
 // One shading point at the origin facing -z, seen from -z, shaded by `surface`.
 Color shadeOne(const std::string &surface, const ParamList &params,
-               const std::vector<std::shared_ptr<LightShader>> &lights, Color Cs = Color(0.5f, 0.2f, 0.1f)) {
+               const std::vector<std::shared_ptr<LightShader>> &lights,
+               Color Cs = Color(0.5f, 0.2f, 0.1f)) {
     Diagnostics diag;
     TextureService textures(diag);
     Vec3 P(0, 0, 0), N(0, 0, -1), I(0, 0, 1);
@@ -88,13 +89,15 @@ TEST_CASE("point light falls off with the square of distance, spotlight cuts off
     Vec3 P[2] = {Vec3(0, 0, 0), Vec3(0, 0, 2)}, L[2];
     Color Cl[2];
     point->illuminate(2, P, L, Cl, textures);
-    CHECK(Cl[0].x == Approx(2));    // 8 / 2^2
-    CHECK(Cl[1].x == Approx(0.5f)); // 8 / 4^2
+    CHECK(Cl[0].x == Approx(2));     // 8 / 2^2
+    CHECK(Cl[1].x == Approx(0.5f));  // 8 / 4^2
     CHECK(L[0] == Vec3(0, 0, -2));
-    ParamList sp = params({{"intensity", 1}, {"coneangle", radians(20)}, {"conedeltaangle", radians(5)}});
+    ParamList sp =
+        params({{"intensity", 1}, {"coneangle", radians(20)}, {"conedeltaangle", radians(5)}});
     sp.params.push_back(from);  // pointing down +z from (0,0,-2)
     auto spot = makeLightShader("spotlight", sp, Mat4(1.0));
-    Vec3 Q[3] = {Vec3(0, 0, 0), Vec3(std::tan(radians(10)) * 2, 0, 0), Vec3(std::tan(radians(30)) * 2, 0, 0)};
+    Vec3 Q[3] = {Vec3(0, 0, 0), Vec3(std::tan(radians(10)) * 2, 0, 0),
+                 Vec3(std::tan(radians(30)) * 2, 0, 0)};
     Vec3 L3[3];
     Color C3[3];
     spot->illuminate(3, Q, L3, C3, textures);

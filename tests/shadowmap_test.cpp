@@ -57,7 +57,8 @@ const std::string floorScene =
     "MakeShadow \"light.z\" \"light.shad\"\n"
     "FrameBegin 2\nFormat 64 64 1\nPixelSamples 2 2\nDisplay \"out.exr\" \"openexr\" \"rgba\"\n"
     "Projection \"perspective\" \"fov\" 50\nTranslate 0 0 6\nRotate -45 1 0 0\nWorldBegin\n"
-    "LIGHT\nSurface \"matte\"\nPolygon \"P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]\nWorldEnd\nFrameEnd\n";
+    "LIGHT\nSurface \"matte\"\nPolygon \"P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 "
+    "5]\nWorldEnd\nFrameEnd\n";
 
 std::string withLight(const std::string &light) {
     std::string s = floorScene;
@@ -94,22 +95,27 @@ TEST_CASE("a flat floor does not shadow itself at the default bias") {
     const std::string spot = "\"from\" [0 4 -3] \"to\" [0 0 0] \"intensity\" 30 \"coneangle\" 0.9";
     REQUIRE(run(dir.string(), withLight("LightSource \"spotlight\" 1 " + spot), &err) == 0);
     fs::rename(dir / "out.exr", dir / "plain.exr");
-    REQUIRE(run(dir.string(), withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"light.shad\""),
-                &err) == 0);
+    REQUIRE(
+        run(dir.string(),
+            withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"light.shad\""),
+            &err) == 0);
     float plain = meanRed((dir / "plain.exr").string(), 16, 16, 32, 32);
     float shadowed = meanRed((dir / "out.exr").string(), 16, 16, 32, 32);
     REQUIRE(plain > 0.05f);
     CHECK(shadowed == Approx(plain).epsilon(0.01));
 
     // A missing map: one warning, and the light is unshadowed.
-    REQUIRE(run(dir.string(), withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"nothing.shad\""),
-                &err) == 0);
+    REQUIRE(
+        run(dir.string(),
+            withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"nothing.shad\""),
+            &err) == 0);
     CHECK(err.find("warning: cannot find shadow map \"nothing.shad\"") != std::string::npos);
     CHECK(meanRed((dir / "out.exr").string(), 16, 16, 32, 32) == Approx(plain).epsilon(0.01));
 
     // A file that is not a shadow map: a FILE:LINE error at the light.
     std::string tex = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/textures/checker.tif";
-    std::string rib = withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"" + tex + "\"");
+    std::string rib =
+        withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"" + tex + "\"");
     CHECK(run(dir.string(), rib, &err) == 1);
     CHECK(err.find("in.rib:24: error: \"" + tex + "\" is not a shadow map") != std::string::npos);
 }

@@ -13,8 +13,10 @@ using namespace OpenSubdiv;
 namespace {
 
 const std::vector<int> cubeCounts(6, 4);
-const std::vector<int> cubeVerts = {0, 1, 3, 2, 2, 3, 5, 4, 4, 5, 7, 6, 6, 7, 1, 0, 1, 7, 5, 3, 6, 0, 2, 4};
-const std::vector<float> cubeP = {-1, -1, 1, 1, -1, 1, -1, 1, 1, 1, 1, 1, -1, 1, -1, 1, 1, -1, -1, -1, -1, 1, -1, -1};
+const std::vector<int> cubeVerts = {0, 1, 3, 2, 2, 3, 5, 4, 4, 5, 7, 6,
+                                    6, 7, 1, 0, 1, 7, 5, 3, 6, 0, 2, 4};
+const std::vector<float> cubeP = {-1, -1, 1,  1, -1, 1,  -1, 1,  1,  1, 1,  1,
+                                  -1, 1,  -1, 1, 1,  -1, -1, -1, -1, 1, -1, -1};
 
 ParamList positions(const std::vector<float> &P) {
     ParamList p;
@@ -27,8 +29,8 @@ ParamList positions(const std::vector<float> &P) {
     return p;
 }
 
-ShapeList cube(std::vector<std::string> tags = {}, std::vector<int> nargs = {}, std::vector<int> ints = {},
-               std::vector<float> floats = {}) {
+ShapeList cube(std::vector<std::string> tags = {}, std::vector<int> nargs = {},
+               std::vector<int> ints = {}, std::vector<float> floats = {}) {
     Diagnostics quiet;
     SubdivisionInput in{"catmull-clark", cubeCounts, cubeVerts, tags, nargs, ints, floats};
     return buildSubdivisionMesh(in, positions(cubeP), {"t.rib", 3}, quiet);
@@ -54,8 +56,10 @@ TEST_CASE("limit positions match OpenSubdiv's own limit stencils") {
     desc.vertIndicesPerFace = cubeVerts.data();
     Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_NONE);
-    std::unique_ptr<Far::TopologyRefiner> refiner(Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
-        desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(Sdc::SCHEME_CATMARK, sdc)));
+    std::unique_ptr<Far::TopologyRefiner> refiner(
+        Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Create(
+            desc, Far::TopologyRefinerFactory<Far::TopologyDescriptor>::Options(Sdc::SCHEME_CATMARK,
+                                                                                sdc)));
     refiner->RefineAdaptive(Far::TopologyRefiner::AdaptiveOptions(6));
     const float us[3] = {0.2f, 0.5f, 0.9f}, vs[3] = {0.3f, 0.5f, 0.75f};
     for (int f = 0; f < 6; ++f) {
@@ -64,14 +68,15 @@ TEST_CASE("limit positions match OpenSubdiv's own limit stencils") {
         loc.numLocations = 3;
         loc.s = us;
         loc.t = vs;
-        std::unique_ptr<const Far::LimitStencilTable> table(
-            Far::LimitStencilTableFactory::Create(*refiner, Far::LimitStencilTableFactory::LocationArrayVec{loc}));
+        std::unique_ptr<const Far::LimitStencilTable> table(Far::LimitStencilTableFactory::Create(
+            *refiner, Far::LimitStencilTableFactory::LocationArrayVec{loc}));
         for (int k = 0; k < 3; ++k) {
             Far::LimitStencil st = table->GetLimitStencil(k);
             Vec3 expected(0.0f);
             for (int j = 0; j < st.GetSize(); ++j) {
                 int v = st.GetVertexIndices()[j];
-                expected += st.GetWeights()[j] * Vec3(cubeP[3 * v], cubeP[3 * v + 1], cubeP[3 * v + 2]);
+                expected +=
+                    st.GetWeights()[j] * Vec3(cubeP[3 * v], cubeP[3 * v + 1], cubeP[3 * v + 2]);
             }
             Vec3 got = at(*shapes[f], us[k], vs[k]);
             CHECK(glm::length(got - expected) < 1e-4f);
@@ -101,7 +106,8 @@ TEST_CASE("infinitely sharp creases keep the cube's edges") {
         for (float t : {0.0f, 0.3f, 0.5f, 0.8f}) {
             // A face edge: two coordinates at +-1.
             Vec3 p = at(*s, t, 0);
-            int onEdge = (std::abs(std::abs(p.x) - 1) < 1e-4f) + (std::abs(std::abs(p.y) - 1) < 1e-4f) +
+            int onEdge = (std::abs(std::abs(p.x) - 1) < 1e-4f) +
+                         (std::abs(std::abs(p.y) - 1) < 1e-4f) +
                          (std::abs(std::abs(p.z) - 1) < 1e-4f);
             CHECK(onEdge >= 2);
         }
@@ -114,19 +120,24 @@ TEST_CASE("a hole removes its face; n-gons become quad sub-faces") {
     CHECK(cube({"hole"}, {1, 0}, {2}, {}).size() == 5);
     Diagnostics quiet;
     // A pentagon fan closed into a cap: the pentagon gives five sub-faces.
-    SubdivisionInput in{"catmull-clark", {5}, {0, 1, 2, 3, 4}, {"interpolateboundary"}, {1, 0}, {1}, {}};
+    SubdivisionInput in{
+        "catmull-clark", {5}, {0, 1, 2, 3, 4}, {"interpolateboundary"}, {1, 0}, {1}, {}};
     std::vector<float> P;
-    for (int k = 0; k < 5; ++k) P.insert(P.end(), {std::cos(k * 1.2566f), std::sin(k * 1.2566f), 0});
+    for (int k = 0; k < 5; ++k)
+        P.insert(P.end(), {std::cos(k * 1.2566f), std::sin(k * 1.2566f), 0});
     ShapeList pent = buildSubdivisionMesh(in, positions(P), {"t.rib", 1}, quiet);
     CHECK(pent.size() == 5);
 }
 
 TEST_CASE("subdivision faces meet without cracks") {
     std::ostringstream rib;
-    rib << "Format 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nProjection \"perspective\" \"fov\" 40\n"
+    rib << "Format 96 96 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\nProjection \"perspective\" "
+           "\"fov\" 40\n"
         << "Option \"limits\" \"gridsize\" [16]\nWorldBegin\nSurface \"constant\"\n"
-        << "AttributeBegin\nColor [1 0 0]\nTranslate 0 0 20\nPolygon \"P\" [-50 -50 0 50 -50 0 50 50 0 -50 50 0]\n"
-        << "AttributeEnd\nColor [1 1 1]\nTranslate 0 0 3.2\nRotate 30 1 1 0\nSubdivisionMesh \"catmull-clark\" [";
+        << "AttributeBegin\nColor [1 0 0]\nTranslate 0 0 20\nPolygon \"P\" [-50 -50 0 50 -50 0 50 "
+           "50 0 -50 50 0]\n"
+        << "AttributeEnd\nColor [1 1 1]\nTranslate 0 0 3.2\nRotate 30 1 1 0\nSubdivisionMesh "
+           "\"catmull-clark\" [";
     for (int c : cubeCounts) rib << c << " ";
     rib << "] [";
     for (int v : cubeVerts) rib << v << " ";
@@ -173,11 +184,14 @@ TEST_CASE("bad subdivision topology is a FILE:LINE error") {
 }
 
 TEST_CASE("a SubdivisionMesh in a motion block deforms; under a moving transform it moves") {
-    std::string mesh = "SubdivisionMesh \"catmull-clark\" [3 3 3 3] [0 1 3 1 2 3 2 0 3 2 1 0] \"P\" ";
-    auto scenes = test::parseScenes(
-        "Shutter 0 1\nWorldBegin\nMotionBegin [0 1]\n" + mesh + "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\n" + mesh +
-        "[1 0 0 -0.5 1.5 0 -0.5 -1 0 0 0 1]\nMotionEnd\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\n"
-        "MotionEnd\n" + mesh + "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\nWorldEnd\n");
+    std::string mesh =
+        "SubdivisionMesh \"catmull-clark\" [3 3 3 3] [0 1 3 1 2 3 2 0 3 2 1 0] \"P\" ";
+    auto scenes = test::parseScenes("Shutter 0 1\nWorldBegin\nMotionBegin [0 1]\n" + mesh +
+                                    "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\n" + mesh +
+                                    "[1 0 0 -0.5 1.5 0 -0.5 -1 0 0 0 1]\nMotionEnd\nMotionBegin [0 "
+                                    "1]\nTranslate 0 0 0\nTranslate 1 0 0\n"
+                                    "MotionEnd\n" +
+                                    mesh + "[1 0 0 -0.5 1 0 -0.5 -1 0 0 0 1]\nWorldEnd\n");
     const auto &prims = scenes.at(0)->primitives;
     // A tetrahedron: four triangles, three quad sub-faces each.
     REQUIRE(prims.size() == 24);

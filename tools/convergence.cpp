@@ -41,7 +41,8 @@ double rmsError(SamplerKind kind, int n, bool motion) {
         Hider hider(hs, set);
         // A half-plane x > L; moving from 16 to 48, or defocused about 32. The edge is
         // slanted so that pixels see different sub-pixel positions.
-        std::vector<Vec3> k0 = {Vec3(16, -50, 2), Vec3(2000, -50, 2), Vec3(16 + 0.2f * 100, 50, 2), Vec3(2000, 50, 2)};
+        std::vector<Vec3> k0 = {Vec3(16, -50, 2), Vec3(2000, -50, 2), Vec3(16 + 0.2f * 100, 50, 2),
+                                Vec3(2000, 50, 2)};
         std::vector<Vec3> k1 = k0;
         for (Vec3 &p : k1)
             if (p.x < 1000) p.x += 32;
@@ -64,7 +65,8 @@ double rmsError(SamplerKind kind, int n, bool motion) {
         for (int py = 0; py < H; ++py)
             for (int px = 0; px < W; ++px) {
                 double measured = 0;
-                for (int k = 0; k < set.perPixel; ++k) measured += hider.alpha(set.pixelIndex(px, py) * set.perPixel + k);
+                for (int k = 0; k < set.perPixel; ++k)
+                    measured += hider.alpha(set.pixelIndex(px, py) * set.perPixel + k);
                 measured /= set.perPixel;
                 // Analytic: integrate over the pixel (and the shutter or the lens CDF).
                 double truth = 0;
@@ -73,8 +75,10 @@ double rmsError(SamplerKind kind, int n, bool motion) {
                     for (int i = 0; i < M; ++i) {
                         double x = px + (i + 0.5) / M, y = py + (j + 0.5) / M;
                         double edge = 16 + 0.2 * (y + 50);  // L at time 0
-                        if (motion) truth += std::clamp((x - edge) / 32, 0.0, 1.0);
-                        else truth += diskCdf((x - (edge + 16)) / coc);
+                        if (motion)
+                            truth += std::clamp((x - edge) / 32, 0.0, 1.0);
+                        else
+                            truth += diskCdf((x - (edge + 16)) / coc);
                     }
                 truth /= M * M;
                 e += (measured - truth) * (measured - truth);
@@ -87,14 +91,17 @@ double rmsError(SamplerKind kind, int n, bool motion) {
 }  // namespace
 
 int main() {
-    std::printf("| effect | sampler | N=1 | N=4 | N=16 | N=64 | N=256 | slope |\n|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| effect | sampler | N=1 | N=4 | N=16 | N=64 | N=256 | slope "
+        "|\n|---|---|---|---|---|---|---|---|\n");
     for (bool motion : {true, false})
         for (SamplerKind kind : {SamplerKind::Stratified, SamplerKind::Sobol}) {
             std::vector<double> err;
             for (int n : {1, 2, 4, 8, 16}) err.push_back(rmsError(kind, n, motion));
             double slope = std::log(err[4] / err[1]) / std::log(256.0 / 4.0);
             std::printf("| %s | %s | %.4f | %.4f | %.4f | %.4f | %.4f | N^%.2f |\n",
-                        motion ? "motion" : "defocus", kind == SamplerKind::Sobol ? "sobol" : "stratified",
-                        err[0], err[1], err[2], err[3], err[4], slope);
+                        motion ? "motion" : "defocus",
+                        kind == SamplerKind::Sobol ? "sobol" : "stratified", err[0], err[1], err[2],
+                        err[3], err[4], slope);
         }
 }

@@ -120,7 +120,8 @@ int main(int argc, char **argv) {
             if (job.make) job.make();
             if (job.scene) {
                 if (job.scene->options.displays.empty())
-                    diagnostics.warningOnce("nodisplay", "frame " + std::to_string(job.scene->frame) +
+                    diagnostics.warningOnce("nodisplay", "frame " +
+                                                             std::to_string(job.scene->frame) +
                                                              " has no Display; nothing is written");
                 frames.push_back(renderFrame(*job.scene, settings, diagnostics).stats);
             }

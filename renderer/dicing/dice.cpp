@@ -40,8 +40,12 @@ void interpolateVar(const Shape &shape, const Primvar &var, int n, const Vec2 *u
             for (int i = 0; i < n; ++i)
                 for (int c = 0; c < comps; ++c) out[i * comps + c] = var.data[c];
             break;
-        case VarClass::Vertex: shape.interpolateVertex(var, n, uv, out); break;
-        default: interpolateCorners(var.data.data(), comps, n, uv, out); break;
+        case VarClass::Vertex:
+            shape.interpolateVertex(var, n, uv, out);
+            break;
+        default:
+            interpolateCorners(var.data.data(), comps, n, uv, out);
+            break;
     }
 }
 
@@ -63,7 +67,8 @@ Grid Dicer::dice(const Piece &piece) const {
 
     std::vector<Vec2> uv(n);
     for (int j = 0; j <= nv; ++j)
-        for (int i = 0; i <= nu; ++i) uv[j * (nu + 1) + i] = piece.param(float(i) / nu, float(j) / nv);
+        for (int i = 0; i <= nu; ++i)
+            uv[j * (nu + 1) + i] = piece.param(float(i) / nu, float(j) / nv);
 
     // Positions per key, with the boundary snapped to the final edges.
     g.P.resize(prim.times.size());
@@ -131,11 +136,12 @@ Grid Dicer::dice(const Piece &piece) const {
             g.t.assign(buffer.begin(), buffer.end());
         } else if ((var.name == "Cs" || var.name == "Os") && comps == 3) {
             std::vector<Color> &dst = var.name == "Cs" ? g.Cs : g.Os;
-            for (int i = 0; i < n; ++i) dst[i] = Color(buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]);
+            for (int i = 0; i < n; ++i)
+                dst[i] = Color(buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]);
         } else if (var.name == "N" && comps == 3) {
             for (int i = 0; i < n; ++i) {
-                Vec3 nn = transformNormal(normalMatrix,
-                                          Vec3(buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]));
+                Vec3 nn = transformNormal(
+                    normalMatrix, Vec3(buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]));
                 g.N[i] = nn;
             }
         } else {
@@ -143,7 +149,8 @@ Grid Dicer::dice(const Piece &piece) const {
             gv.name = var.name;
             gv.components = comps;
             gv.data = buffer;
-            if (comps == 3 && (var.decl.type == VarType::Point || var.decl.type == VarType::Vector)) {
+            if (comps == 3 &&
+                (var.decl.type == VarType::Point || var.decl.type == VarType::Vector)) {
                 for (int i = 0; i < n; ++i) {
                     Vec3 x(buffer[3 * i], buffer[3 * i + 1], buffer[3 * i + 2]);
                     Vec3 y = var.decl.type == VarType::Point ? transformPoint(m, x)

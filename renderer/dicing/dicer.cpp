@@ -184,7 +184,8 @@ int Dicer::lineRate(const Primitive &prim, Vec2 a, Vec2 b) const {
         float cl = glm::length(chord), bend = 0;
         for (int i = 1; i < EdgeSamples; ++i) {
             Vec2 d = Vec2(r0[i]) - a2;
-            bend = std::max(bend, cl > 0 ? std::abs(d.x * chord.y - d.y * chord.x) / cl : glm::length(d));
+            bend = std::max(bend,
+                            cl > 0 ? std::abs(d.x * chord.y - d.y * chord.x) / cl : glm::length(d));
         }
         if (bend > 0.25f) segments = std::max(segments, std::min(full, 16.0));
     }

@@ -13,16 +13,16 @@
 namespace penumbra {
 
 struct DiceSettings {
-    int gridSize = 256;   // micropolygons per grid at most
-    int maxEdge = 16;     // segments per grid edge at most
-    int eyeSplits = 48;   // splits of a piece that straddles the eye plane before it is dropped
-    int maxDepth = 96;    // any split deeper than this is dropped with a warning
+    int gridSize = 256;  // micropolygons per grid at most
+    int maxEdge = 16;    // segments per grid edge at most
+    int eyeSplits = 48;  // splits of a piece that straddles the eye plane before it is dropped
+    int maxDepth = 96;   // any split deeper than this is dropped with a warning
     float marginX = 1, marginY = 1;  // raster margin added to the screen (filter radius)
     bool motion = false;             // the shutter is open: moving primitives blur
 };
 
 class Dicer {
-public:
+  public:
     Dicer(const Camera &camera, const DiceSettings &settings, Diagnostics &diagnostics)
         : camera_(camera), settings_(settings), diagnostics_(diagnostics) {}
     // Splits until every surviving piece can be diced; appends them to `out`.
@@ -30,7 +30,7 @@ public:
     // Positions per key and the shading inputs of one piece.
     Grid dice(const Piece &piece) const;
 
-private:
+  private:
     enum class Verdict { Cull, EyeSplit, Split, Dice };
     Verdict classify(Piece &piece) const;
     bool bound(Piece &piece) const;

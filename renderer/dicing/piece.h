@@ -37,7 +37,7 @@ struct Piece {
     float minZ = 0, maxZ = 0;
     float frontMostZ = 0;     // over keys, the largest nearest depth
     bool crossesEye = false;  // in front at some key, behind the eye at another
-    int index = 0;  // order within the primitive, for deterministic traversal
+    int index = 0;            // order within the primitive, for deterministic traversal
 
     Vec2 param(float s, float t) const {
         Vec2 bottom = lerp2(corner[0], corner[1], s), top = lerp2(corner[2], corner[3], s);

@@ -11,7 +11,8 @@ Film::Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayou
 }
 
 PixelRect Film::sampleRect(const PixelRect &p) const {
-    int mx = int(std::ceil(filter_.radiusX() - 0.5f)), my = int(std::ceil(filter_.radiusY() - 0.5f));
+    int mx = int(std::ceil(filter_.radiusX() - 0.5f)),
+        my = int(std::ceil(filter_.radiusY() - 0.5f));
     mx = std::max(mx, 0), my = std::max(my, 0);
     return {p.x0 - mx, p.y0 - my, p.x1 + mx, p.y1 + my};
 }

@@ -26,7 +26,7 @@ struct ChannelLayout {
 };
 
 class Film {
-public:
+  public:
     Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout);
     // Filters the resolved samples of one bucket into the pixels of `pixels`.
     void addBucket(const Hider &hider, const PixelRect &pixels);
@@ -36,10 +36,12 @@ public:
     int height() const { return yres_; }
     int floatsPerPixel() const { return 5 + layout_.aovFloats; }
     // Pixel data: r g b a z aov...
-    const float *pixel(int x, int y) const { return &data_[(size_t(y) * xres_ + x) * floatsPerPixel()]; }
+    const float *pixel(int x, int y) const {
+        return &data_[(size_t(y) * xres_ + x) * floatsPerPixel()];
+    }
     const ChannelLayout &layout() const { return layout_; }
 
-private:
+  private:
     int xres_, yres_;
     FilterTable filter_;
     ChannelLayout layout_;

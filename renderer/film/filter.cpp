@@ -18,7 +18,8 @@ float mitchell1d(float x) {
     const float B = 1.0f / 3, C = 1.0f / 3;
     x = std::abs(x);
     if (x < 1)
-        return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x + (6 - 2 * B)) / 6;
+        return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x + (6 - 2 * B)) /
+               6;
     if (x < 2)
         return ((-B - 6 * C) * x * x * x + (6 * B + 30 * C) * x * x + (-12 * B - 48 * C) * x +
                 (8 * B + 24 * C)) /
@@ -54,8 +55,12 @@ float evaluateFilter(const PixelFilterSpec &spec, float x, float y) {
 }
 
 FilterTable::FilterTable(const PixelFilterSpec &spec)
-    : rx_(spec.xwidth / 2), ry_(spec.ywidth / 2), separable_(spec.name != "catmull-rom"),
-      table_(Size * Size), tableX_(Size), tableY_(Size) {
+    : rx_(spec.xwidth / 2),
+      ry_(spec.ywidth / 2),
+      separable_(spec.name != "catmull-rom"),
+      table_(Size * Size),
+      tableX_(Size),
+      tableY_(Size) {
     scaleX_ = Size / (2 * rx_);
     scaleY_ = Size / (2 * ry_);
     // Every RI filter but the radial Catmull-Rom is a product f(x) g(y), normalised at 0.

@@ -14,7 +14,7 @@ float evaluateFilter(const PixelFilterSpec &spec, float x, float y);
 
 // A table of filter weights over the filter's support, so the film pays no exp() per sample.
 class FilterTable {
-public:
+  public:
     explicit FilterTable(const PixelFilterSpec &spec);
     float radiusX() const { return rx_; }
     float radiusY() const { return ry_; }
@@ -25,7 +25,7 @@ public:
         return table_[int(fy) * Size + int(fx)];
     }
 
-private:
+  private:
     static constexpr int Size = 64;
     float rx_, ry_, scaleX_, scaleY_;
     bool separable_;

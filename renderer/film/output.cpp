@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include <glm/gtc/type_ptr.hpp>
 #include <filesystem>
+#include <glm/gtc/type_ptr.hpp>
 #include <sstream>
 
 #include "renderer/util/random.h"
@@ -50,7 +50,8 @@ std::string formatFor(const DisplaySpec &d) {
 bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options,
                   const DisplayMatrices &matrices, uint64_t seed, Diagnostics &diagnostics) {
     bool depthFile = isDepthDisplayType(d.type);
-    std::vector<std::string> wanted = depthFile ? std::vector<std::string>{"z"} : displayChannels(d.mode);
+    std::vector<std::string> wanted =
+        depthFile ? std::vector<std::string>{"z"} : displayChannels(d.mode);
     // Source offset within a film pixel and output names for each channel.
     std::vector<int> source;
     std::vector<std::string> names;
@@ -65,8 +66,9 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
         }
         const ChannelLayout::Aov *aov = film.layout().find(c);
         if (!aov) {
-            diagnostics.warningOnce("aov:" + c, d.where,
-                                    "Display \"" + d.name + "\": unknown output variable \"" + c + "\"");
+            diagnostics.warningOnce(
+                "aov:" + c, d.where,
+                "Display \"" + d.name + "\": unknown output variable \"" + c + "\"");
             return false;
         }
         for (int k = 0; k < aov->components; ++k) {
@@ -83,17 +85,24 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
     std::string format = formatFor(d);
     Quantize q;
     bool onlyDepth = wanted.size() == 1 && wanted[0] == "z";
-    if (d.quantizeSet) q = d.quantize;
-    else if (depthFile || onlyDepth) q = options.depthQuantize;
-    else if (names.size() == 1 && options.aovQuantize.count(wanted[0])) q = options.aovQuantize.at(wanted[0]);
-    else if (format == "openexr") q = Quantize{0, 0, 0, 0};
-    else if (film.layout().find(wanted[0])) q = options.aovQuantize.count(wanted[0]) ? options.aovQuantize.at(wanted[0]) : options.colorQuantize;
-    else q = options.colorQuantize;
+    if (d.quantizeSet)
+        q = d.quantize;
+    else if (depthFile || onlyDepth)
+        q = options.depthQuantize;
+    else if (names.size() == 1 && options.aovQuantize.count(wanted[0]))
+        q = options.aovQuantize.at(wanted[0]);
+    else if (format == "openexr")
+        q = Quantize{0, 0, 0, 0};
+    else if (film.layout().find(wanted[0]))
+        q = options.aovQuantize.count(wanted[0]) ? options.aovQuantize.at(wanted[0])
+                                                 : options.colorQuantize;
+    else
+        q = options.colorQuantize;
     if (format == "png" && q.isFloat()) q = options.colorQuantize;  // PNG holds no floats
 
     int nch = int(source.size());
     int w = film.width(), h = film.height();
-    OIIO::TypeDesc type = q.isFloat() ? OIIO::TypeDesc::FLOAT
+    OIIO::TypeDesc type = q.isFloat()    ? OIIO::TypeDesc::FLOAT
                           : q.max <= 255 ? OIIO::TypeDesc::UINT8
                                          : OIIO::TypeDesc::UINT16;
     OIIO::ImageSpec spec(w, h, nch, type);
@@ -113,7 +122,8 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
             for (int i = 0; i < 16; ++i) v[i] = float(glm::value_ptr(m)[i]);
             return std::vector<float>(v, v + 16);
         };
-        std::vector<float> wc = toM44(matrices.cameraFromWorld), ws = toM44(matrices.screenFromWorld);
+        std::vector<float> wc = toM44(matrices.cameraFromWorld),
+                           ws = toM44(matrices.screenFromWorld);
         spec.attribute("worldtocamera", OIIO::TypeMatrix, wc.data());
         spec.attribute("worldtoscreen", OIIO::TypeMatrix, ws.data());
     }
@@ -135,8 +145,10 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
                     float dither = q.dither * (2 * rng.uniform() - 1);
                     v = std::round(q.zero + (q.one - q.zero) * v + dither);
                     v = std::clamp(v, q.min, q.max);
-                    if (type == OIIO::TypeDesc::UINT8) v /= 255.0f;
-                    else if (type == OIIO::TypeDesc::UINT16) v /= 65535.0f;
+                    if (type == OIIO::TypeDesc::UINT8)
+                        v /= 255.0f;
+                    else if (type == OIIO::TypeDesc::UINT16)
+                        v /= 65535.0f;
                 }
                 pixels[(size_t(y) * w + x) * nch + c] = v;
             }
@@ -146,7 +158,8 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
     std::string tmp = d.name + ".penumbra-tmp";
     auto out = OIIO::ImageOutput::create(format);
     if (!out || !out->open(tmp, spec)) {
-        diagnostics.warning(d.where, "cannot write display \"" + d.name + "\": " + OIIO::geterror());
+        diagnostics.warning(d.where,
+                            "cannot write display \"" + d.name + "\": " + OIIO::geterror());
         return false;
     }
     bool ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());

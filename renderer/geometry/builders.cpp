@@ -19,12 +19,22 @@ std::vector<Primvar> collectPrimvars(const ParamList &params, const PrimvarCount
         if (p.decl.type == VarType::String) continue;
         size_t expected = 1;
         switch (p.decl.cls) {
-            case VarClass::Constant: expected = 1; break;
-            case VarClass::Uniform: expected = counts.uniform; break;
-            case VarClass::Varying: expected = counts.varying; break;
-            case VarClass::Vertex: expected = counts.vertex; break;
+            case VarClass::Constant:
+                expected = 1;
+                break;
+            case VarClass::Uniform:
+                expected = counts.uniform;
+                break;
+            case VarClass::Varying:
+                expected = counts.varying;
+                break;
+            case VarClass::Vertex:
+                expected = counts.vertex;
+                break;
             case VarClass::FaceVarying:
-            case VarClass::FaceVertex: expected = counts.facevarying; break;
+            case VarClass::FaceVertex:
+                expected = counts.facevarying;
+                break;
         }
         size_t got = p.floats.size() / size_t(p.decl.components());
         if (got != expected)
@@ -83,8 +93,12 @@ std::vector<Primvar> sliceVars(const std::vector<Primvar> &vars, const SliceIndi
                           v.data.begin() + size_t(element + 1) * c);
         };
         switch (v.decl.cls) {
-            case VarClass::Constant: take(0); break;
-            case VarClass::Uniform: take(ix.uniform); break;
+            case VarClass::Constant:
+                take(0);
+                break;
+            case VarClass::Uniform:
+                take(ix.uniform);
+                break;
             case VarClass::Varying:
                 for (int e : ix.varying) take(e);
                 break;
@@ -143,9 +157,8 @@ ShapeList buildPatch(const std::string &type, const ParamList &params, const Att
 }
 
 ShapeList buildPatchMesh(const std::string &type, int nu, const std::string &uwrap, int nv,
-                         const std::string &vwrap, const ParamList &params,
-                         const Attributes &attrs, const SourceLocation &where,
-                         Diagnostics &diagnostics) {
+                         const std::string &vwrap, const ParamList &params, const Attributes &attrs,
+                         const SourceLocation &where, Diagnostics &diagnostics) {
     bool bicubic = type == "bicubic";
     if (!bicubic && type != "bilinear")
         throw RibError(where, "PatchMesh: unknown type \"" + type + "\"");

@@ -27,9 +27,8 @@ ShapeList buildQuadric(QuadricKind kind, const std::vector<float> &args, const P
 ShapeList buildPatch(const std::string &type, const ParamList &params, const Attributes &attrs,
                      const SourceLocation &where, Diagnostics &diagnostics);
 ShapeList buildPatchMesh(const std::string &type, int nu, const std::string &uwrap, int nv,
-                         const std::string &vwrap, const ParamList &params,
-                         const Attributes &attrs, const SourceLocation &where,
-                         Diagnostics &diagnostics);
+                         const std::string &vwrap, const ParamList &params, const Attributes &attrs,
+                         const SourceLocation &where, Diagnostics &diagnostics);
 // polygons[p] = its loops; loops hold vertex indices; facevarying values run over all corners.
 ShapeList buildPolygons(const std::vector<std::vector<std::vector<int>>> &polygons,
                         const ParamList &params, const SourceLocation &where,

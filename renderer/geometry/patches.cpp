@@ -7,7 +7,7 @@ namespace penumbra {
 namespace {
 
 class BilinearPatch : public Shape {
-public:
+  public:
     explicit BilinearPatch(const Vec3 c[4]) : c_{c[0], c[1], c[2], c[3]} {}
     bool isPlanar() const override {
         Vec3 n = glm::cross(c_[1] - c_[0], c_[2] - c_[0]);
@@ -26,7 +26,7 @@ public:
         }
     }
 
-private:
+  private:
     Vec3 c_[4];
 };
 
@@ -43,7 +43,7 @@ void basisWeights(const Basis &b, float u, float w[4], float dw[4]) {
 }
 
 class BicubicPatch : public Shape {
-public:
+  public:
     BicubicPatch(const Vec3 p[16], const Basis &ub, const Basis &vb) : ub_(ub), vb_(vb) {
         for (int i = 0; i < 16; ++i) p_[i] = p[i];
     }
@@ -75,13 +75,14 @@ public:
             for (int c = 0; c < comps; ++c) {
                 float s = 0;
                 for (int j = 0; j < 4; ++j)
-                    for (int k = 0; k < 4; ++k) s += wv[j] * wu[k] * var.data[(j * 4 + k) * comps + c];
+                    for (int k = 0; k < 4; ++k)
+                        s += wv[j] * wu[k] * var.data[(j * 4 + k) * comps + c];
                 out[i * comps + c] = s;
             }
         }
     }
 
-private:
+  private:
     Vec3 p_[16];
     Basis ub_, vb_;
 };

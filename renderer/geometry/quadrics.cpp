@@ -8,7 +8,7 @@ namespace penumbra {
 namespace {
 
 class Quadric : public Shape {
-public:
+  public:
     Quadric(QuadricKind kind, const std::vector<float> &a) : kind_(kind) {
         switch (kind) {
             case QuadricKind::Sphere: {
@@ -55,7 +55,7 @@ public:
         }
     }
 
-private:
+  private:
     void point(float u, float v, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const {
         float theta = u * thetaMax_;
         float ct = std::cos(theta), st = std::sin(theta);
@@ -110,8 +110,8 @@ private:
                 float r = r_ + rMinor_ * cp;
                 *P = Vec3(r * ct, r * st, rMinor_ * sp);
                 *dPdu = thetaMax_ * Vec3(-r * st, r * ct, 0);
-                *dPdv = (phiMax_ - phiMin_) * Vec3(-rMinor_ * sp * ct, -rMinor_ * sp * st,
-                                                   rMinor_ * cp);
+                *dPdv = (phiMax_ - phiMin_) *
+                        Vec3(-rMinor_ * sp * ct, -rMinor_ * sp * st, rMinor_ * cp);
                 break;
             }
         }

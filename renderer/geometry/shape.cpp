@@ -7,8 +7,8 @@ void interpolateCorners(const float *c, int comps, int n, const Vec2 *uv, float 
         float u = uv[i].x, v = uv[i].y;
         float w00 = (1 - u) * (1 - v), w10 = u * (1 - v), w01 = (1 - u) * v, w11 = u * v;
         for (int k = 0; k < comps; ++k)
-            out[i * comps + k] = w00 * c[k] + w10 * c[comps + k] + w01 * c[2 * comps + k] +
-                                 w11 * c[3 * comps + k];
+            out[i * comps + k] =
+                w00 * c[k] + w10 * c[comps + k] + w01 * c[2 * comps + k] + w11 * c[3 * comps + k];
     }
 }
 

@@ -19,7 +19,7 @@ struct Primvar {
 };
 
 class Shape {
-public:
+  public:
     virtual ~Shape() = default;
     // Positions and (when not null) derivatives at n parameter points.
     virtual void evaluate(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const = 0;

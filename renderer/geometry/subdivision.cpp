@@ -17,8 +17,9 @@ namespace {
 using namespace OpenSubdiv;
 
 // The threaded cache Bfr provides: faces may be initialised from several threads.
-using SurfaceCache = Bfr::SurfaceFactoryCacheThreaded<std::shared_mutex, std::shared_lock<std::shared_mutex>,
-                                                      std::unique_lock<std::shared_mutex>>;
+using SurfaceCache =
+    Bfr::SurfaceFactoryCacheThreaded<std::shared_mutex, std::shared_lock<std::shared_mutex>,
+                                     std::unique_lock<std::shared_mutex>>;
 using Factory = Bfr::RefinerSurfaceFactory<SurfaceCache>;
 
 // One mesh's limit surfaces: the refiner, the factory, and per face its surface and the patch
@@ -27,13 +28,13 @@ struct SubdivData {
     std::unique_ptr<Far::TopologyRefiner> refiner;
     std::unique_ptr<Factory> factory;
     std::vector<Bfr::Surface<float>> surfaces;
-    std::vector<std::string> varNames;                    // vertex variables, "P" first
+    std::vector<std::string> varNames;  // vertex variables, "P" first
     std::vector<int> varComps;
     std::vector<std::vector<std::vector<float>>> patch;  // [var][face] patch points
 };
 
 class SubdivFace : public Shape {
-public:
+  public:
     // Our square maps bilinearly onto the face's parameters through four corners: a quad, a
     // quad sub-face of an n-gon, or (Loop) a triangle with its fourth corner collapsed.
     SubdivFace(std::shared_ptr<const SubdivData> data, int face, const Vec2 corners[4])
@@ -74,7 +75,7 @@ public:
         Shape::interpolateVertex(var, n, uv, out);
     }
 
-private:
+  private:
     Vec2 faceCoord(Vec2 uv) const {
         Vec2 bottom = c_[0] + (c_[1] - c_[0]) * uv.x, top = c_[2] + (c_[3] - c_[2]) * uv.x;
         return bottom + (top - bottom) * uv.y;
@@ -84,7 +85,9 @@ private:
     Vec2 c_[4];
 };
 
-int argCount(const SubdivisionInput &in, size_t tag, int which) { return in.nargs[2 * tag + which]; }
+int argCount(const SubdivisionInput &in, size_t tag, int which) {
+    return in.nargs[2 * tag + which];
+}
 
 }  // namespace
 
@@ -97,13 +100,15 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
     size_t corners = 0;
     int maxIndex = -1;
     for (int n : in.nverts) {
-        if (n < 3) throw RibError(where, "SubdivisionMesh: a face has " + std::to_string(n) + " vertices");
+        if (n < 3)
+            throw RibError(where, "SubdivisionMesh: a face has " + std::to_string(n) + " vertices");
         if (loop && n != 3) throw RibError(where, "SubdivisionMesh \"loop\" needs triangles");
         corners += size_t(n);
     }
     if (corners != in.verts.size())
         throw RibError(where, "SubdivisionMesh: face sizes add up to " + std::to_string(corners) +
-                                  ", but " + std::to_string(in.verts.size()) + " vertex indices are given");
+                                  ", but " + std::to_string(in.verts.size()) +
+                                  " vertex indices are given");
     for (int v : in.verts) {
         if (v < 0) throw RibError(where, "SubdivisionMesh: negative vertex index");
         maxIndex = std::max(maxIndex, v);
@@ -120,8 +125,8 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
         needFloats += size_t(argCount(in, t, 1));
     }
     if (needInts != in.intargs.size() || needFloats != in.floatargs.size())
-        throw RibError(where, "SubdivisionMesh: tags take " + std::to_string(needInts) + " integers and " +
-                                  std::to_string(needFloats) + " floats, got " +
+        throw RibError(where, "SubdivisionMesh: tags take " + std::to_string(needInts) +
+                                  " integers and " + std::to_string(needFloats) + " floats, got " +
                                   std::to_string(in.intargs.size()) + " and " +
                                   std::to_string(in.floatargs.size()));
     // Non-manifold edges (more than two faces, or one face twice in the same direction).
@@ -131,18 +136,20 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
         for (int n : in.nverts) {
             for (int k = 0; k < n; ++k) {
                 int a = in.verts[base + k], b = in.verts[base + (k + 1) % n];
-                if (a == b) throw RibError(where, "SubdivisionMesh: a face repeats vertex " + std::to_string(a));
+                if (a == b)
+                    throw RibError(where,
+                                   "SubdivisionMesh: a face repeats vertex " + std::to_string(a));
                 if (++directed[{a, b}] > 1)
-                    throw RibError(where, "SubdivisionMesh: non-manifold edge " + std::to_string(a) +
-                                              "-" + std::to_string(b));
+                    throw RibError(where, "SubdivisionMesh: non-manifold edge " +
+                                              std::to_string(a) + "-" + std::to_string(b));
             }
             base += size_t(n);
         }
         std::map<std::pair<int, int>, int> undirected;
         for (const auto &[e, c] : directed)
             if ((undirected[{std::min(e.first, e.second), std::max(e.first, e.second)}] += c) > 2)
-                throw RibError(where, "SubdivisionMesh: non-manifold edge " + std::to_string(e.first) +
-                                          "-" + std::to_string(e.second));
+                throw RibError(where, "SubdivisionMesh: non-manifold edge " +
+                                          std::to_string(e.first) + "-" + std::to_string(e.second));
     }
 
     PrimvarCounts counts;
@@ -168,11 +175,13 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
         const std::string &tag = in.tags[t];
         auto checkVertex = [&](int v) {
             if (v < 0 || v > maxIndex)
-                throw RibError(where, "SubdivisionMesh: tag \"" + tag + "\" names vertex " + std::to_string(v) +
-                                          " out of range");
+                throw RibError(where, "SubdivisionMesh: tag \"" + tag + "\" names vertex " +
+                                          std::to_string(v) + " out of range");
         };
         if (tag == "crease") {
-            if (ni < 2 || nf < 1) throw RibError(where, "SubdivisionMesh: \"crease\" needs 2+ vertices and a sharpness");
+            if (ni < 2 || nf < 1)
+                throw RibError(where,
+                               "SubdivisionMesh: \"crease\" needs 2+ vertices and a sharpness");
             for (int k = 0; k + 1 < ni; ++k) {
                 checkVertex(ints[k]), checkVertex(ints[k + 1]);
                 creasePairs.push_back(ints[k]);
@@ -189,18 +198,21 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
         } else if (tag == "hole") {
             for (int k = 0; k < ni; ++k) {
                 if (ints[k] < 0 || ints[k] >= int(in.nverts.size()))
-                    throw RibError(where, "SubdivisionMesh: hole names face " + std::to_string(ints[k]) + " out of range");
+                    throw RibError(where, "SubdivisionMesh: hole names face " +
+                                              std::to_string(ints[k]) + " out of range");
                 holes.push_back(ints[k]);
             }
         } else if (tag == "interpolateboundary") {
             int mode = ni > 0 ? ints[0] : 1;
             // PRMan: 0 none, 1 edges and corners, 2 edges only.
-            sdc.SetVtxBoundaryInterpolation(mode == 0   ? Sdc::Options::VTX_BOUNDARY_NONE
-                                            : mode == 2 ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
-                                                        : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+            sdc.SetVtxBoundaryInterpolation(mode == 0 ? Sdc::Options::VTX_BOUNDARY_NONE
+                                            : mode == 2
+                                                ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
+                                                : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
         } else {
-            diagnostics.warningOnce("subdivtag:" + tag, where,
-                                    "SubdivisionMesh tag \"" + tag + "\" is not supported; ignored");
+            diagnostics.warningOnce(
+                "subdivtag:" + tag, where,
+                "SubdivisionMesh tag \"" + tag + "\" is not supported; ignored");
         }
         ia += size_t(ni);
         fa += size_t(nf);
@@ -261,7 +273,8 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
     for (int f = 0, c = 0; f < faces; c += in.nverts[f], ++f) faceStart[f] = c;
     auto corner = [&](const Primvar &v, int element, std::vector<float> &dst) {
         int comps = v.decl.components();
-        dst.insert(dst.end(), v.data.begin() + size_t(element) * comps, v.data.begin() + size_t(element + 1) * comps);
+        dst.insert(dst.end(), v.data.begin() + size_t(element) * comps,
+                   v.data.begin() + size_t(element + 1) * comps);
     };
     for (int f = 0; f < faces; ++f) {
         if (!hasSurface[f]) continue;
@@ -273,8 +286,10 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
             const float unit[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
             for (int k = 0; k < 4; ++k) {
                 float uv[2];
-                if (param.HasSubFaces()) param.ConvertNormalizedSubFaceToCoord(sub, unit[k], uv);
-                else uv[0] = unit[k][0], uv[1] = unit[k][1];
+                if (param.HasSubFaces())
+                    param.ConvertNormalizedSubFaceToCoord(sub, unit[k], uv);
+                else
+                    uv[0] = unit[k][0], uv[1] = unit[k][1];
                 c[k] = Vec2(uv[0], uv[1]);
             }
             // Triangles (Loop) map our square onto the triangle with a collapsed corner.
@@ -295,8 +310,11 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
                 } else if (v.decl.cls == VarClass::Vertex) {
                     s.data = {};  // evaluated on the limit surface by the shape
                 } else {
-                    bool fv = v.decl.cls == VarClass::FaceVarying || v.decl.cls == VarClass::FaceVertex;
-                    auto elementOf = [&](int k) { return fv ? faceStart[f] + k : in.verts[faceStart[f] + k]; };
+                    bool fv =
+                        v.decl.cls == VarClass::FaceVarying || v.decl.cls == VarClass::FaceVertex;
+                    auto elementOf = [&](int k) {
+                        return fv ? faceStart[f] + k : in.verts[faceStart[f] + k];
+                    };
                     for (int k = 0; k < 4; ++k) {
                         std::vector<float> acc(comps, 0.0f);
                         float uvc[2] = {c[k].x, c[k].y};
@@ -304,7 +322,8 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
                         for (int j = 0; j < n && count == 0; ++j) {
                             float vc[2];
                             param.GetVertexCoord(j, vc);
-                            if (std::abs(vc[0] - uvc[0]) < 1e-5f && std::abs(vc[1] - uvc[1]) < 1e-5f) {
+                            if (std::abs(vc[0] - uvc[0]) < 1e-5f &&
+                                std::abs(vc[1] - uvc[1]) < 1e-5f) {
                                 std::vector<float> tmp;
                                 corner(v, elementOf(j), tmp);
                                 acc = tmp, count = 1;
@@ -313,7 +332,8 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
                         for (int j = 0; j < n && count == 0; ++j) {
                             float ec[2];
                             param.GetEdgeCoord(j, 0.5f, ec);
-                            if (std::abs(ec[0] - uvc[0]) < 1e-5f && std::abs(ec[1] - uvc[1]) < 1e-5f) {
+                            if (std::abs(ec[0] - uvc[0]) < 1e-5f &&
+                                std::abs(ec[1] - uvc[1]) < 1e-5f) {
                                 std::vector<float> a, b;
                                 corner(v, elementOf(j), a);
                                 corner(v, elementOf((j + 1) % n), b);

@@ -40,8 +40,9 @@ std::vector<std::array<int, 3>> triangulatePolygon(const std::vector<Vec3> &P,
                                              : (std::abs(n.y) > std::abs(n.z) ? 1 : 2);
     auto project = [&](int i) {
         const Vec3 &p = P[i];
-        glm::dvec2 q = axis == 0 ? glm::dvec2(p.y, p.z) : axis == 1 ? glm::dvec2(p.z, p.x)
-                                                                     : glm::dvec2(p.x, p.y);
+        glm::dvec2 q = axis == 0   ? glm::dvec2(p.y, p.z)
+                       : axis == 1 ? glm::dvec2(p.z, p.x)
+                                   : glm::dvec2(p.x, p.y);
         return q;
     };
     auto signedArea = [&](const std::vector<int> &loop) {

@@ -9,7 +9,9 @@
 namespace penumbra {
 
 Hider::Hider(const HiderSettings &settings, const SampleSet &samples)
-    : settings_(settings), samples_(samples), channels_(settings.channelCount),
+    : settings_(settings),
+      samples_(samples),
+      channels_(settings.channelCount),
       stride_(6 + settings.channelCount) {
     size_t n = samples.size();
     opaqueZ_.assign(n, Infinity);
@@ -93,7 +95,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     if (zmax < settings_.nearClip || zmin > settings_.farClip) return;
     if (unbounded) {
         // Behind the eye at some key: its raster path has no bound; it may reach any sample.
-        box = Bounds2f{Vec2(float(S.rect.x0), float(S.rect.y0)), Vec2(float(S.rect.x1), float(S.rect.y1))};
+        box = Bounds2f{Vec2(float(S.rect.x0), float(S.rect.y0)),
+                       Vec2(float(S.rect.x1), float(S.rect.y1))};
         zmin = std::max(zmin, eyeEps);
     }
 
@@ -162,8 +165,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     };
     // Calls visit(first sample of the pixel) for each pixel the bound touches.
     auto forPixels = [&](const Bounds2f &b, auto &&visit) {
-        int px0 = std::max(x0, int(std::floor(b.lo.x))), px1 = std::min(x1, int(std::floor(b.hi.x)));
-        int py0 = std::max(y0, int(std::floor(b.lo.y))), py1 = std::min(y1, int(std::floor(b.hi.y)));
+        int px0 = std::max(x0, int(std::floor(b.lo.x))),
+            px1 = std::min(x1, int(std::floor(b.hi.x)));
+        int py0 = std::max(y0, int(std::floor(b.lo.y))),
+            py1 = std::min(y1, int(std::floor(b.hi.y)));
         for (int py = py0; py <= py1; ++py)
             for (int px = px0; px <= px1; ++px) visit(S.pixelIndex(px, py) * N);
     };
@@ -225,8 +230,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     int k1 = std::min(k + 1, keys - 1);
                     for (int c = 0; c < 4; ++c) {
                         Vec3 p;
-                        if (at(c, k, k1, f, &p)) b.extend(Vec2(p.x, p.y));
-                        else open = true;
+                        if (at(c, k, k1, f, &p))
+                            b.extend(Vec2(p.x, p.y));
+                        else
+                            open = true;
                     }
                 };
                 addTime(ta);
@@ -290,9 +297,9 @@ void Hider::hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s
         values[3] = oi.x, values[4] = oi.y, values[5] = oi.z;
         const float *ch = g.channels;
         for (int c = 0; c < channels_; ++c)
-            values[6 + c] = lerp(lerp(ch[idx[0] * channels_ + c], ch[idx[1] * channels_ + c], uv.x),
-                                 lerp(ch[idx[2] * channels_ + c], ch[idx[3] * channels_ + c], uv.x),
-                                 uv.y);
+            values[6 + c] =
+                lerp(lerp(ch[idx[0] * channels_ + c], ch[idx[1] * channels_ + c], uv.x),
+                     lerp(ch[idx[2] * channels_ + c], ch[idx[3] * channels_ + c], uv.x), uv.y);
     } else {
         int v0 = idx[0];
         values[0] = g.Ci[v0].x, values[1] = g.Ci[v0].y, values[2] = g.Ci[v0].z;
@@ -308,10 +315,14 @@ void Hider::insert(const MicroGrid &g) {
     for (int j = 0; j < g.nv; ++j)
         for (int i = 0; i < g.nu; ++i) {
             if (g.skip && g.skip[j * g.nu + i]) continue;
-            if (moving && lens) insertMicropolygon<true, true>(g, i, j);
-            else if (moving) insertMicropolygon<true, false>(g, i, j);
-            else if (lens) insertMicropolygon<false, true>(g, i, j);
-            else insertMicropolygon<false, false>(g, i, j);
+            if (moving && lens)
+                insertMicropolygon<true, true>(g, i, j);
+            else if (moving)
+                insertMicropolygon<true, false>(g, i, j);
+            else if (lens)
+                insertMicropolygon<false, true>(g, i, j);
+            else
+                insertMicropolygon<false, false>(g, i, j);
         }
 }
 

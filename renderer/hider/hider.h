@@ -19,7 +19,7 @@ struct MicroGrid {
     std::vector<const Vec3 *> positions;
     const Color *Ci = nullptr;  // per vertex, premultiplied by opacity
     const Color *Oi = nullptr;
-    int channelCount = 0;           // extra values per vertex (output variables)
+    int channelCount = 0;  // extra values per vertex (output variables)
     const float *channels = nullptr;
     const uint8_t *skip = nullptr;  // per micropolygon: 1 to ignore (backfacing, clipped)
     // Optional camera-space positions per key (with HiderSettings::projection): moving
@@ -57,7 +57,7 @@ struct HiderCounters {
 };
 
 class Hider {
-public:
+  public:
     Hider(const HiderSettings &settings, const SampleSet &samples);
     void insert(const MicroGrid &grid);
     // Composites transparent layers in depth order; call once, after the last insert.
@@ -71,7 +71,7 @@ public:
     const SampleSet &samples() const { return samples_; }
     const HiderCounters &counters() const { return counters_; }
 
-private:
+  private:
     struct Fragment {
         float z;
         int next;  // index of the next fragment of the same sample, -1 at the end

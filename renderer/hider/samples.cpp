@@ -76,7 +76,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                                     bitsToFloat(owenScramble(sobolBits(i, 1), h[1])));
                     times[i] = bitsToFloat(owenScramble(sobolBits(i, 2), h[2]));
                     // The lens pairs with a shuffled index: its own (0,2) set, decorrelated.
-                    uint32_t j = bits ? owenScramble(uint32_t(i) << (32 - bits), h[3]) >> (32 - bits) : 0;
+                    uint32_t j =
+                        bits ? owenScramble(uint32_t(i) << (32 - bits), h[3]) >> (32 - bits) : 0;
                     lens[i] = Vec2(bitsToFloat(owenScramble(sobolBits(j, 0), h[4])),
                                    bitsToFloat(owenScramble(sobolBits(j, 1), h[5])));
                 }

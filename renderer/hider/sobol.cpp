@@ -17,7 +17,8 @@ struct Directions {
             uint32_t a;
             uint32_t m[3];
         };
-        const Poly polys[4] = {{1, 0, {1, 0, 0}}, {2, 1, {1, 3, 0}}, {3, 1, {1, 3, 1}}, {3, 2, {1, 1, 1}}};
+        const Poly polys[4] = {
+            {1, 0, {1, 0, 0}}, {2, 1, {1, 3, 0}}, {3, 1, {1, 3, 1}}, {3, 2, {1, 1, 1}}};
         for (int d = 1; d < 5; ++d) {
             const Poly &p = polys[d - 1];
             for (int k = 0; k < p.s; ++k) v[d][k] = p.m[k] << (31 - k);

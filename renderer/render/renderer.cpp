@@ -64,8 +64,9 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
                          type.find("vector") != std::string::npos;
             comps = three ? 3 : 1;
             if (type.empty())
-                diagnostics.warningOnce("aovtype:" + mode, d.where,
-                                        "output variable \"" + mode + "\" has no type; taken as float");
+                diagnostics.warningOnce(
+                    "aovtype:" + mode, d.where,
+                    "output variable \"" + mode + "\" has no type; taken as float");
         }
         layout.aovs.push_back({mode, comps, layout.aovFloats});
         layout.aovFloats += comps;
@@ -75,7 +76,8 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
 
 }  // namespace
 
-FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diagnostics &diagnostics) {
+FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
+                        Diagnostics &diagnostics) {
     auto start = Clock::now();
     const Options &options = scene.options;
     FrameStats stats;
@@ -133,8 +135,10 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
         r.lo = glm::clamp(r.lo, Vec2(-1e8f), Vec2(1e8f));
         r.hi = glm::clamp(r.hi, Vec2(-1e8f), Vec2(1e8f));
         PixelRect grow = film.sampleRect({0, 0, 0, 0});  // margin only
-        int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0, x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
-        int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0, y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
+        int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0,
+            x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
+        int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0,
+            y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
         int cx0 = std::max(0, x0 / bw - (x0 < 0)), cx1 = std::min(bx - 1, x1 / bw);
         int cy0 = std::max(0, y0 / bh - (y0 < 0)), cy1 = std::min(by - 1, y1 / bh);
         if (x1 < 0 || y1 < 0) continue;
@@ -151,8 +155,9 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
         if (sobolSupports(options.pixelSamplesX, options.pixelSamplesY))
             sampling.sampler = SamplerKind::Sobol;
         else
-            diagnostics.warningOnce("sobol", "the sobol sampler needs PixelSamples in powers of two; "
-                                             "using stratified samples");
+            diagnostics.warningOnce("sobol",
+                                    "the sobol sampler needs PixelSamples in powers of two; "
+                                    "using stratified samples");
     }
     sampling.nx = options.pixelSamplesX;
     sampling.ny = options.pixelSamplesY;
@@ -243,8 +248,8 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings, Diag
                     double eta = done > 0 ? el * (bucketCount - done) / done : 0;
                     int width = 30, filled = width * done / std::max(1, bucketCount);
                     std::fprintf(stderr, "\r[%-*s] %d/%d buckets  %.1fs elapsed  %.1fs left ",
-                                 width, std::string(size_t(filled), '#').c_str(), done,
-                                 bucketCount, el, eta);
+                                 width, std::string(size_t(filled), '#').c_str(), done, bucketCount,
+                                 el, eta);
                     if (done == bucketCount) std::fprintf(stderr, "\n");
                 }
             }

@@ -15,8 +15,8 @@ namespace penumbra {
 struct RenderSettings {
     int threads = 0;  // 0: all cores
     uint64_t seed = 0;
-    bool progress = false;  // a progress bar on stderr
-    bool summary = true;    // one line per frame on stderr
+    bool progress = false;       // a progress bar on stderr
+    bool summary = true;         // one line per frame on stderr
     std::string outputOverride;  // -o: replaces the first display's name
 };
 

@@ -86,20 +86,34 @@ void shadeGrid(ShadedGrid &out, const Scene &scene, const Camera &camera,
         const float *src = nullptr;
         int comps = aov.components;
         const std::string &name = aov.name;
-        if (name == "N") src = &unitN[0].x;
-        else if (name == "Ng") src = &unitNg[0].x;
-        else if (name == "P") src = &P[0].x;
-        else if (name == "I") src = &I[0].x;
-        else if (name == "Cs") src = &g.Cs[0].x;
-        else if (name == "Os") src = &g.Os[0].x;
-        else if (name == "Ci") src = &g.Ci[0].x;
-        else if (name == "Oi") src = &g.Oi[0].x;
-        else if (name == "dPdu") src = &g.dPdu[0].x;
-        else if (name == "dPdv") src = &g.dPdv[0].x;
-        else if (name == "s") src = g.s.data();
-        else if (name == "t") src = g.t.data();
-        else if (name == "u") src = g.u.data();
-        else if (name == "v") src = g.v.data();
+        if (name == "N")
+            src = &unitN[0].x;
+        else if (name == "Ng")
+            src = &unitNg[0].x;
+        else if (name == "P")
+            src = &P[0].x;
+        else if (name == "I")
+            src = &I[0].x;
+        else if (name == "Cs")
+            src = &g.Cs[0].x;
+        else if (name == "Os")
+            src = &g.Os[0].x;
+        else if (name == "Ci")
+            src = &g.Ci[0].x;
+        else if (name == "Oi")
+            src = &g.Oi[0].x;
+        else if (name == "dPdu")
+            src = &g.dPdu[0].x;
+        else if (name == "dPdv")
+            src = &g.dPdv[0].x;
+        else if (name == "s")
+            src = g.s.data();
+        else if (name == "t")
+            src = g.t.data();
+        else if (name == "u")
+            src = g.u.data();
+        else if (name == "v")
+            src = g.v.data();
         else
             for (const GridVar &v : g.vars)
                 if (v.name == name && v.components == comps) src = v.data.data();

@@ -16,8 +16,8 @@ namespace penumbra {
 
 struct ShadedGrid {
     Grid grid;
-    std::vector<float> channels;  // per vertex, layout.aovFloats each
-    std::vector<uint8_t> skip;    // per micropolygon
+    std::vector<float> channels;             // per vertex, layout.aovFloats each
+    std::vector<uint8_t> skip;               // per micropolygon
     std::vector<std::vector<Vec3>> cameraP;  // per key, for moving grids
     MicroGrid micro() const;
 };

@@ -28,7 +28,10 @@ std::string statsJson(const std::vector<FrameStats> &frames) {
           << ", \"sample_tests\": " << f.sampleTests << ", \"sample_hits\": " << f.sampleHits
           << ", \"sample_test_efficiency\": " << eff << "}, \"effects\": {";
         bool first = true;
-        auto sep = [&] { o << (first ? "" : ", "); first = false; };
+        auto sep = [&] {
+            o << (first ? "" : ", ");
+            first = false;
+        };
         if (f.motionPrimitives > 0 || f.cameraMotion) {
             sep();
             o << "\"motion_blur\": {\"primitives\": " << f.motionPrimitives

@@ -86,11 +86,21 @@ Token Lexer::next() {
             if (s == '\\' && pos_ < text_.size()) {
                 char e = text_[pos_++];
                 switch (e) {
-                    case 'n': tok.text += '\n'; break;
-                    case 't': tok.text += '\t'; break;
-                    case 'r': tok.text += '\r'; break;
-                    case '\n': ++line_; break;  // line continuation
-                    default: tok.text += e; break;
+                    case 'n':
+                        tok.text += '\n';
+                        break;
+                    case 't':
+                        tok.text += '\t';
+                        break;
+                    case 'r':
+                        tok.text += '\r';
+                        break;
+                    case '\n':
+                        ++line_;
+                        break;  // line continuation
+                    default:
+                        tok.text += e;
+                        break;
                 }
                 continue;
             }
@@ -120,8 +130,8 @@ Token Lexer::next() {
     }
     if (isNameStart(c)) {
         size_t begin = pos_;
-        while (pos_ < text_.size() && (isNameStart(text_[pos_]) ||
-                                        (text_[pos_] >= '0' && text_[pos_] <= '9')))
+        while (pos_ < text_.size() &&
+               (isNameStart(text_[pos_]) || (text_[pos_] >= '0' && text_[pos_] <= '9')))
             ++pos_;
         tok.kind = Token::Name;
         tok.text = std::string(text_.substr(begin, pos_ - begin));

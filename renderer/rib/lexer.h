@@ -20,14 +20,13 @@ struct Token {
 std::string readRibFile(const std::string &path, const SourceLocation &from);
 
 class Lexer {
-public:
-    Lexer(std::string_view text, std::string fileName)
-        : text_(text), file_(std::move(fileName)) {}
+  public:
+    Lexer(std::string_view text, std::string fileName) : text_(text), file_(std::move(fileName)) {}
     Token next();
     const std::string &fileName() const { return file_; }
     SourceLocation location(int line) const { return {file_, line}; }
 
-private:
+  private:
     [[noreturn]] void fail(const std::string &message) const;
     std::string_view text_;
     std::string file_;

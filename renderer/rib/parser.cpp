@@ -47,9 +47,9 @@ void RibParser::parseText(std::string_view text, const std::string &name) {
     Token tok = lexer.next();
     while (tok.kind != Token::End) {
         if (tok.kind != Token::Name) {
-            throw RibError(lexer.location(tok.line),
-                           tok.kind == Token::ArrayEnd ? "unbalanced ']'"
-                                                       : "expected a request name");
+            throw RibError(lexer.location(tok.line), tok.kind == Token::ArrayEnd
+                                                         ? "unbalanced ']'"
+                                                         : "expected a request name");
         }
         Request req;
         req.name = tok.text;
@@ -69,17 +69,20 @@ void RibParser::parseText(std::string_view text, const std::string &name) {
                 value.kind = RibValue::NumberArray;
                 while (true) {
                     tok = lexer.next();
-                    if (tok.kind == Token::End || tok.kind == Token::Name || tok.kind == Token::ArrayBegin)
+                    if (tok.kind == Token::End || tok.kind == Token::Name ||
+                        tok.kind == Token::ArrayBegin)
                         throw RibError(lexer.location(startLine), "unterminated array");
                     if (tok.kind == Token::ArrayEnd) break;
-                    RibValue::Kind k = tok.kind == Token::Number ? RibValue::NumberArray
-                                                                 : RibValue::StringArray;
+                    RibValue::Kind k =
+                        tok.kind == Token::Number ? RibValue::NumberArray : RibValue::StringArray;
                     if (haveKind && k != value.kind)
                         throw RibError(lexer.location(tok.line), "array mixes numbers and strings");
                     value.kind = k;
                     haveKind = true;
-                    if (tok.kind == Token::Number) value.numbers.push_back(tok.number);
-                    else value.strings.push_back(tok.text);
+                    if (tok.kind == Token::Number)
+                        value.numbers.push_back(tok.number);
+                    else
+                        value.strings.push_back(tok.text);
                 }
             } else {
                 throw RibError(lexer.location(tok.line), "unbalanced ']'");

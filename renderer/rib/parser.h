@@ -11,7 +11,7 @@
 namespace penumbra {
 
 class RibParser {
-public:
+  public:
     using Handler = std::function<void(const Request &)>;
     explicit RibParser(Handler handler) : handler_(std::move(handler)) {}
 
@@ -23,7 +23,7 @@ public:
 
     static constexpr int MaxArchiveDepth = 32;
 
-private:
+  private:
     Handler handler_;
     std::vector<std::string> stack_;  // files being read, for folder resolution and recursion
 };

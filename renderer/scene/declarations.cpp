@@ -11,10 +11,18 @@ int VarDecl::components() const {
         case VarType::Point:
         case VarType::Vector:
         case VarType::Normal:
-        case VarType::Color: per = 3; break;
-        case VarType::HPoint: per = 4; break;
-        case VarType::Matrix: per = 16; break;
-        default: per = 1; break;
+        case VarType::Color:
+            per = 3;
+            break;
+        case VarType::HPoint:
+            per = 4;
+            break;
+        case VarType::Matrix:
+            per = 16;
+            break;
+        default:
+            per = 1;
+            break;
     }
     return per * arraySize;
 }
@@ -79,10 +87,30 @@ Declarations::Declarations() {
     d("st", "varying float[2]");
     d("width", "varying float");
     d("constantwidth", "constant float");
-    for (const char *f : {"Ka", "Kd", "Ks", "Kr", "Kt", "roughness", "intensity", "coneangle",
-                          "conedeltaangle", "beamdistribution", "fov", "blur", "bias", "samples",
-                          "width", "swidth", "twidth", "ior", "eta", "maxdist", "mindist",
-                          "maxdepth", "sblur", "tblur"})
+    for (const char *f : {"Ka",
+                          "Kd",
+                          "Ks",
+                          "Kr",
+                          "Kt",
+                          "roughness",
+                          "intensity",
+                          "coneangle",
+                          "conedeltaangle",
+                          "beamdistribution",
+                          "fov",
+                          "blur",
+                          "bias",
+                          "samples",
+                          "width",
+                          "swidth",
+                          "twidth",
+                          "ior",
+                          "eta",
+                          "maxdist",
+                          "mindist",
+                          "maxdepth",
+                          "sblur",
+                          "tblur"})
         if (!table_.count(f)) d(f, "uniform float");
     for (const char *c : {"specularcolor", "lightcolor", "color"}) d(c, "uniform color");
     for (const char *p : {"from", "to", "origin"}) d(p, "uniform point");

@@ -24,12 +24,12 @@ struct VarDecl {
 std::optional<VarDecl> parseDeclaration(const std::string &text, std::string *nameOut);
 
 class Declarations {
-public:
+  public:
     Declarations();  // the RI 3.2 standard variables
     void declare(const std::string &name, const VarDecl &decl) { table_[name] = decl; }
     const VarDecl *find(const std::string &name) const;
 
-private:
+  private:
     std::map<std::string, VarDecl> table_;
 };
 

@@ -17,10 +17,14 @@ static void placePrimitive(Primitive &prim, TransformKeys cameraFromObject) {
     if (cameraFromObject.matrices.size() > 1 && !cameraFromObject.isMoving())
         cameraFromObject = TransformKeys::fromKeys({0.0f}, {cameraFromObject.matrices[0]});
     bool staticTransform = cameraFromObject.matrices.size() == 1;
-    if (staticTransform && prim.shapeTimes.size() == 1) prim.times = {0.0f};
-    else if (staticTransform) prim.times = prim.shapeTimes;
-    else if (prim.shapeTimes.size() == 1) prim.times = cameraFromObject.times;
-    else prim.times = mergeTimes(cameraFromObject.times, prim.shapeTimes);
+    if (staticTransform && prim.shapeTimes.size() == 1)
+        prim.times = {0.0f};
+    else if (staticTransform)
+        prim.times = prim.shapeTimes;
+    else if (prim.shapeTimes.size() == 1)
+        prim.times = cameraFromObject.times;
+    else
+        prim.times = mergeTimes(cameraFromObject.times, prim.shapeTimes);
     prim.cameraFromObject.clear();
     for (float t : prim.times) prim.cameraFromObject.push_back(cameraFromObject.at(t));
     // Normals flip when the orientation disagrees with the handedness of object space.
@@ -29,7 +33,8 @@ static void placePrimitive(Primitive &prim, TransformKeys cameraFromObject) {
 }
 
 RiContext::RiContext(Diagnostics &diagnostics, JobCallback onJob)
-    : diagnostics_(diagnostics), onJob_(std::move(onJob)),
+    : diagnostics_(diagnostics),
+      onJob_(std::move(onJob)),
       parser_([this](const Request &r) { handle(r); }),
       attributes_(std::make_shared<Attributes>()) {
     attributes_->surface = makeSurfaceShader("defaultsurface", ParamList{});
@@ -42,8 +47,8 @@ void RiContext::parseText(std::string_view text, const std::string &name) {
 
 void RiContext::finish(const SourceLocation &where) {
     if (!blocks_.empty())
-        throw RibError(blockStarts_.back(), "block opened here is never closed (end of input at " +
-                                                where.str() + ")");
+        throw RibError(blockStarts_.back(),
+                       "block opened here is never closed (end of input at " + where.str() + ")");
 }
 
 Attributes &RiContext::mutableAttributes() {
@@ -165,9 +170,8 @@ void RiContext::handle(const Request &req) {
         motion_ = MotionState{};
         size_t count = m.transforms.size() + m.shapes.size();
         if (count != m.times.size())
-            throw RibError(m.where, "motion block has " + std::to_string(count) +
-                                        " requests for " + std::to_string(m.times.size()) +
-                                        " times");
+            throw RibError(m.where, "motion block has " + std::to_string(count) + " requests for " +
+                                        std::to_string(m.times.size()) + " times");
         if (!m.transforms.empty()) {
             TransformKeys keys = TransformKeys::fromKeys(m.times, m.transforms);
             transform_ = m.transformKind == "Transform" ? keys : transform_.then(keys);
@@ -220,11 +224,13 @@ void RiContext::handle(const Request &req) {
             if (d.surface != b.surface) a.surface = d.surface, a.surfaceName = d.surfaceName;
             if (d.shadingRate != b.shadingRate) a.shadingRate = d.shadingRate;
             if (d.sides != b.sides) a.sides = d.sides;
-            if (d.orientationInside != b.orientationInside) a.orientationInside = d.orientationInside;
+            if (d.orientationInside != b.orientationInside)
+                a.orientationInside = d.orientationInside;
             if (d.matte != b.matte) a.matte = d.matte;
             if (d.smoothShading != b.smoothShading) a.smoothShading = d.smoothShading;
             prim.attributes = std::make_shared<Attributes>(a);
-            placePrimitive(prim, options_.cameraFromWorld.then(transform_.then(proto.objectFromPrototype)));
+            placePrimitive(
+                prim, options_.cameraFromWorld.then(transform_.then(proto.objectFromPrototype)));
             prim.where = req.where;
             addPrimitive(std::move(prim));
         }
@@ -236,14 +242,45 @@ void RiContext::handle(const Request &req) {
         parser_.readArchive(name, req.where, searchPath("archive"));
         return;
     }
-    static const std::set<std::string> unsupported = {
-        "Curves",   "Points",      "Blobby",     "Procedural", "Geometry",    "NuPatch",
-        "TrimCurve", "Atmosphere", "Interior",   "Exterior",   "Imager",      "Deformation",
-        "MakeBump", "ArchiveRecord", "ClippingPlane", "PixelVariance", "RelativeDetail",
-        "DisplayChannel", "Resource", "ResourceBegin", "ResourceEnd", "IfBegin", "IfEnd",
-        "ElseIf", "Else", "ArchiveBegin", "ArchiveEnd", "Camera", "System", "Shader",
-        "ShaderLayer", "ConnectShaderLayers", "EditBegin", "EditEnd", "VolumePixelSamples",
-        "Volume", "ProcDelayedReadArchive", "HierarchicalSubdivisionMesh", "CoordSysTransform_"};
+    static const std::set<std::string> unsupported = {"Curves",
+                                                      "Points",
+                                                      "Blobby",
+                                                      "Procedural",
+                                                      "Geometry",
+                                                      "NuPatch",
+                                                      "TrimCurve",
+                                                      "Atmosphere",
+                                                      "Interior",
+                                                      "Exterior",
+                                                      "Imager",
+                                                      "Deformation",
+                                                      "MakeBump",
+                                                      "ArchiveRecord",
+                                                      "ClippingPlane",
+                                                      "PixelVariance",
+                                                      "RelativeDetail",
+                                                      "DisplayChannel",
+                                                      "Resource",
+                                                      "ResourceBegin",
+                                                      "ResourceEnd",
+                                                      "IfBegin",
+                                                      "IfEnd",
+                                                      "ElseIf",
+                                                      "Else",
+                                                      "ArchiveBegin",
+                                                      "ArchiveEnd",
+                                                      "Camera",
+                                                      "System",
+                                                      "Shader",
+                                                      "ShaderLayer",
+                                                      "ConnectShaderLayers",
+                                                      "EditBegin",
+                                                      "EditEnd",
+                                                      "VolumePixelSamples",
+                                                      "Volume",
+                                                      "ProcDelayedReadArchive",
+                                                      "HierarchicalSubdivisionMesh",
+                                                      "CoordSysTransform_"};
     if (unsupported.count(n)) {
         diagnostics_.warningOnce("request:" + n, req.where,
                                  n + " is not supported; the request is ignored");
@@ -314,10 +351,10 @@ void RiContext::emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes,
         Prototype proto;
         proto.primitive = std::move(prim);
         // Inside the definition, relative to the transform at ObjectBegin.
-        proto.objectFromPrototype = TransformKeys::fromKeys(
-            transform_.times, {});
+        proto.objectFromPrototype = TransformKeys::fromKeys(transform_.times, {});
         for (const Mat4 &m : transform_.matrices)
-            proto.objectFromPrototype.matrices.push_back(glm::inverse(objectTransform_.matrices[0]) * m);
+            proto.objectFromPrototype.matrices.push_back(
+                glm::inverse(objectTransform_.matrices[0]) * m);
         proto.base = objectBase_;
         proto.defined = attributes_;
         defining_->push_back(std::move(proto));
@@ -333,7 +370,8 @@ void RiContext::addShapes(const Request &req, ShapeList shapes) {
         if (!motion_.transforms.empty())
             throw RibError(req.where, "motion block mixes transforms and geometry");
         if (!motion_.shapes.empty() && motion_.primitiveName != req.name)
-            throw RibError(req.where, "motion block mixes " + motion_.primitiveName + " and " + req.name);
+            throw RibError(req.where,
+                           "motion block mixes " + motion_.primitiveName + " and " + req.name);
         motion_.primitiveName = req.name;
         motion_.shapes.push_back(std::move(shapes));
         return;

@@ -26,7 +26,7 @@ struct Job {
 };
 
 class RiContext {
-public:
+  public:
     using JobCallback = std::function<void(Job)>;
     RiContext(Diagnostics &diagnostics, JobCallback onJob);
 
@@ -37,7 +37,7 @@ public:
     void finish(const SourceLocation &where);
     int framesRendered() const { return framesRendered_; }
 
-private:
+  private:
     enum class Block { Frame, World, Attribute, Transform, Object, Motion, Solid };
     struct Prototype {
         Primitive primitive;
@@ -69,8 +69,8 @@ private:
     void popBlock(Block b, const Request &req);
     void applyTransform(const Request &req, const Mat4 &m, bool replace);
     void addShapes(const Request &req, ShapeList shapes);
-    void emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes, std::vector<float> shapeTimes,
-                       const SourceLocation &where);
+    void emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes,
+                       std::vector<float> shapeTimes, const SourceLocation &where);
     void addPrimitive(Primitive prim);
     void worldBegin(const Request &req);
     void worldEnd(const Request &req);

@@ -8,8 +8,8 @@
 
 #include "renderer/geometry/subdivision.h"
 #include "renderer/rib/args.h"
-#include "shading/envmap.h"
 #include "renderer/scene/ricontext.h"
+#include "shading/envmap.h"
 
 namespace penumbra {
 
@@ -41,9 +41,12 @@ size_t sum(const std::vector<int> &v) {
 bool RiContext::handleGeometry(const Request &req) {
     const std::string &n = req.name;
     static const std::map<std::string, std::pair<QuadricKind, int>> quadrics = {
-        {"Sphere", {QuadricKind::Sphere, 4}},       {"Cylinder", {QuadricKind::Cylinder, 4}},
-        {"Cone", {QuadricKind::Cone, 3}},           {"Disk", {QuadricKind::Disk, 3}},
-        {"Paraboloid", {QuadricKind::Paraboloid, 4}}, {"Hyperboloid", {QuadricKind::Hyperboloid, 7}},
+        {"Sphere", {QuadricKind::Sphere, 4}},
+        {"Cylinder", {QuadricKind::Cylinder, 4}},
+        {"Cone", {QuadricKind::Cone, 3}},
+        {"Disk", {QuadricKind::Disk, 3}},
+        {"Paraboloid", {QuadricKind::Paraboloid, 4}},
+        {"Hyperboloid", {QuadricKind::Hyperboloid, 7}},
         {"Torus", {QuadricKind::Torus, 5}}};
     if (auto q = quadrics.find(n); q != quadrics.end()) {
         size_t i = 0;
@@ -86,7 +89,8 @@ bool RiContext::handleGeometry(const Request &req) {
         ParamList p = parseParamList(req, i, declarations_);
         if (nverts.empty()) throw RibError(req.where, "GeneralPolygon has no loops");
         if (pointCount(p, req) != sum(nverts))
-            throw RibError(req.where, "GeneralPolygon: \"P\" has " + std::to_string(pointCount(p, req)) +
+            throw RibError(req.where, "GeneralPolygon: \"P\" has " +
+                                          std::to_string(pointCount(p, req)) +
                                           " points, the loops " + std::to_string(sum(nverts)));
         std::vector<std::vector<int>> loops;
         int next = 0;
@@ -111,8 +115,9 @@ bool RiContext::handleGeometry(const Request &req) {
             throw RibError(req.where, n + ": " + std::to_string(sum(nloops)) + " loops declared, " +
                                           std::to_string(nverts.size()) + " vertex counts given");
         if (sum(nverts) != verts.size())
-            throw RibError(req.where, n + ": vertex counts add up to " + std::to_string(sum(nverts)) +
-                                          ", but " + std::to_string(verts.size()) + " indices are given");
+            throw RibError(req.where, n + ": vertex counts add up to " +
+                                          std::to_string(sum(nverts)) + ", but " +
+                                          std::to_string(verts.size()) + " indices are given");
         std::vector<std::vector<std::vector<int>>> polys;
         size_t loopIndex = 0, vi = 0;
         for (int nl : nloops) {
@@ -134,8 +139,9 @@ bool RiContext::handleGeometry(const Request &req) {
         in.nverts = intArrayArg(req, &i);
         in.verts = intArrayArg(req, &i);
         // Optional tags: four arrays (names, counts, integers, floats) before the parameters.
-        if (i < req.args.size() && (req.args[i].kind == RibValue::StringArray ||
-                                    (req.args[i].kind == RibValue::NumberArray && req.args[i].numbers.empty()))) {
+        if (i < req.args.size() &&
+            (req.args[i].kind == RibValue::StringArray ||
+             (req.args[i].kind == RibValue::NumberArray && req.args[i].numbers.empty()))) {
             in.tags = req.args[i].strings;
             ++i;
             in.nargs = intArrayArg(req, &i);
@@ -211,7 +217,9 @@ bool RiContext::handleTextures(const Request &req) {
         SourceLocation where = req.where;
         // Filter name and widths follow; OIIO's mipmapping does the filtering.
         if (onJob_)
-            onJob_(Job{nullptr, [=] { makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where); }});
+            onJob_(Job{nullptr, [=] {
+                           makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where);
+                       }});
         return true;
     }
     return false;

@@ -20,8 +20,10 @@ std::vector<std::string> splitPath(const std::string &path, const std::vector<st
     std::vector<std::string> out;
     std::stringstream in(path);
     for (std::string item; std::getline(in, item, ':');) {
-        if (item == "&") out.insert(out.end(), old.begin(), old.end());
-        else if (!item.empty() && item != "@") out.push_back(item);
+        if (item == "&")
+            out.insert(out.end(), old.begin(), old.end());
+        else if (!item.empty() && item != "@")
+            out.push_back(item);
     }
     return out;
 }
@@ -131,9 +133,12 @@ bool RiContext::handleOptions(const Request &req) {
         auto v = numberArgs(req, &i, 4);
         Quantize q{v[0], v[1], v[2], v[3]};
         if (q.one < 0 || q.min > q.max) throw RibError(req.where, "Quantize: bad range");
-        if (type == "rgba") o.colorQuantize = q;
-        else if (type == "z") o.depthQuantize = q;
-        else o.aovQuantize[type] = q;
+        if (type == "rgba")
+            o.colorQuantize = q;
+        else if (type == "z")
+            o.depthQuantize = q;
+        else
+            o.aovQuantize[type] = q;
         return true;
     }
     if (n == "Display") {
@@ -173,16 +178,20 @@ bool RiContext::handleOptions(const Request &req) {
                                      "hider \"" + type + "\" is not supported; using \"hidden\"");
         o.jitter = p.getFloat("jitter", o.jitter ? 1 : 0) != 0;
         std::string df = p.getString("depthfilter", "");
-        if (df == "min") o.depthFilter = DepthFilter::Min;
-        else if (df == "midpoint") o.depthFilter = DepthFilter::Midpoint;
-        else if (df == "max") o.depthFilter = DepthFilter::Max;
-        else if (df == "average") o.depthFilter = DepthFilter::Average;
+        if (df == "min")
+            o.depthFilter = DepthFilter::Min;
+        else if (df == "midpoint")
+            o.depthFilter = DepthFilter::Midpoint;
+        else if (df == "max")
+            o.depthFilter = DepthFilter::Max;
+        else if (df == "average")
+            o.depthFilter = DepthFilter::Average;
         else if (!df.empty())
             throw RibError(req.where, "Hider: unknown depthfilter \"" + df + "\"");
         o.sampler = p.getString("sampler", o.sampler);
         if (o.sampler != "stratified" && o.sampler != "sobol")
-            throw RibError(req.where, "Hider: unknown sampler \"" + o.sampler +
-                                          "\" (stratified or sobol)");
+            throw RibError(req.where,
+                           "Hider: unknown sampler \"" + o.sampler + "\" (stratified or sobol)");
         return true;
     }
     if (n == "DepthOfField") {
@@ -192,7 +201,8 @@ bool RiContext::handleOptions(const Request &req) {
         }
         auto v = numberArgs(req, 3);
         if (!(v[0] > 0) || !(v[1] > 0) || !(v[2] > 0))
-            throw RibError(req.where, "DepthOfField: fstop, focallength and focaldistance must be positive");
+            throw RibError(req.where,
+                           "DepthOfField: fstop, focallength and focaldistance must be positive");
         o.fstop = v[0], o.focalLength = v[1], o.focalDistance = v[2];
         return true;
     }
@@ -202,8 +212,10 @@ bool RiContext::handleOptions(const Request &req) {
         ParamList p = parseParamList(req, i, declarations_);
         if (name == "limits") {
             if (const Param *b = p.find("bucketsize"); b && b->floats.size() >= 2) {
-                if (b->floats[0] < 1 || b->floats[1] < 1 || b->floats[0] > 1024 || b->floats[1] > 1024)
-                    throw RibError(req.where, "Option \"limits\" \"bucketsize\" must lie in 1..1024");
+                if (b->floats[0] < 1 || b->floats[1] < 1 || b->floats[0] > 1024 ||
+                    b->floats[1] > 1024)
+                    throw RibError(req.where,
+                                   "Option \"limits\" \"bucketsize\" must lie in 1..1024");
                 o.bucketX = int(b->floats[0]), o.bucketY = int(b->floats[1]);
             }
             if (const Param *g = p.find("gridsize"); g && !g->floats.empty()) {
@@ -214,7 +226,8 @@ bool RiContext::handleOptions(const Request &req) {
                 o.eyeSplits = std::max(int(e->floats[0]), 0);
         } else if (name == "searchpath") {
             for (const Param &sp : p.params)
-                if (!sp.strings.empty()) o.searchPaths[sp.name] = splitPath(sp.strings[0], o.searchPaths[sp.name]);
+                if (!sp.strings.empty())
+                    o.searchPaths[sp.name] = splitPath(sp.strings[0], o.searchPaths[sp.name]);
         } else {
             diagnostics_.warningOnce("option:" + name, req.where,
                                      "Option \"" + name + "\" is not supported; ignored");
@@ -228,7 +241,8 @@ bool RiContext::handleAttributes(const Request &req) {
     const std::string &n = req.name;
     if (n == "Color" || n == "Opacity") {
         auto v = numberArgs(req, 3);
-        (n == "Color" ? mutableAttributes().color : mutableAttributes().opacity) = Color(v[0], v[1], v[2]);
+        (n == "Color" ? mutableAttributes().color : mutableAttributes().opacity) =
+            Color(v[0], v[1], v[2]);
         return true;
     }
     if (n == "ShadingRate") {
@@ -258,9 +272,12 @@ bool RiContext::handleAttributes(const Request &req) {
     if (n == "Orientation") {
         size_t i = 0;
         std::string o = stringArg(req, &i);
-        if (o == "outside" || o == "lh") mutableAttributes().orientationInside = false;
-        else if (o == "inside" || o == "rh") mutableAttributes().orientationInside = true;
-        else throw RibError(req.where, "Orientation: unknown \"" + o + "\"");
+        if (o == "outside" || o == "lh")
+            mutableAttributes().orientationInside = false;
+        else if (o == "inside" || o == "rh")
+            mutableAttributes().orientationInside = true;
+        else
+            throw RibError(req.where, "Orientation: unknown \"" + o + "\"");
         return true;
     }
     if (n == "ReverseOrientation") {
@@ -273,9 +290,9 @@ bool RiContext::handleAttributes(const Request &req) {
         ParamList p = parseParamList(req, i, declarations_);
         auto shader = makeSurfaceShader(name, p);
         if (!shader) {
-            diagnostics_.warningOnce("surface:" + name, req.where,
-                                     "surface shader \"" + name +
-                                         "\" is not built in; using defaultsurface");
+            diagnostics_.warningOnce(
+                "surface:" + name, req.where,
+                "surface shader \"" + name + "\" is not built in; using defaultsurface");
             shader = makeSurfaceShader("defaultsurface", ParamList{});
         }
         Attributes &a = mutableAttributes();
@@ -297,12 +314,12 @@ bool RiContext::handleAttributes(const Request &req) {
         std::shared_ptr<LightShader> shader;
         Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
         if (n == "LightSource")
-            shader = makeLightShader(name, p, currentCameraFromObject(), inWorld_ ? worldFromCamera : Mat4(1.0),
-                                     req.where);
+            shader = makeLightShader(name, p, currentCameraFromObject(),
+                                     inWorld_ ? worldFromCamera : Mat4(1.0), req.where);
         if (!shader)
             diagnostics_.warningOnce("light:" + name, req.where,
-                                     (n == "AreaLightSource" ? "area light \"" : "light \"") + name +
-                                         "\" is not supported; it gives no light");
+                                     (n == "AreaLightSource" ? "area light \"" : "light \"") +
+                                         name + "\" is not supported; it gives no light");
         std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
         int index = int(lights.size());
         lights.push_back({shader, name});
@@ -335,12 +352,18 @@ bool RiContext::handleAttributes(const Request &req) {
         for (int k = 0; k < 2; ++k) {
             if (i < req.args.size() && req.args[i].isString()) {
                 std::string name = stringArg(req, &i);
-                if (name == "bezier") b[k] = Basis::bezier();
-                else if (name == "b-spline" || name == "bspline") b[k] = Basis::bspline();
-                else if (name == "catmull-rom") b[k] = Basis::catmullRom();
-                else if (name == "hermite") b[k] = Basis::hermite();
-                else if (name == "power") b[k] = Basis::power();
-                else throw RibError(req.where, "Basis: unknown basis \"" + name + "\"");
+                if (name == "bezier")
+                    b[k] = Basis::bezier();
+                else if (name == "b-spline" || name == "bspline")
+                    b[k] = Basis::bspline();
+                else if (name == "catmull-rom")
+                    b[k] = Basis::catmullRom();
+                else if (name == "hermite")
+                    b[k] = Basis::hermite();
+                else if (name == "power")
+                    b[k] = Basis::power();
+                else
+                    throw RibError(req.where, "Basis: unknown basis \"" + name + "\"");
             } else {
                 auto m = numberArgs(req, &i, 16);
                 std::copy(m.begin(), m.end(), b[k].m);
@@ -358,10 +381,13 @@ bool RiContext::handleAttributes(const Request &req) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         auto v = numberArgs(req, &i, 1);
-        if (type == "motionfactor") mutableAttributes().motionFactor = v[0];
-        else if (type == "focusfactor") mutableAttributes().focusFactor = v[0];
-        else diagnostics_.warningOnce("geomapprox:" + type, req.where,
-                                      "GeometricApproximation \"" + type + "\" is not supported");
+        if (type == "motionfactor")
+            mutableAttributes().motionFactor = v[0];
+        else if (type == "focusfactor")
+            mutableAttributes().focusFactor = v[0];
+        else
+            diagnostics_.warningOnce("geomapprox:" + type, req.where,
+                                     "GeometricApproximation \"" + type + "\" is not supported");
         return true;
     }
     if (n == "Detail") {
@@ -371,13 +397,13 @@ bool RiContext::handleAttributes(const Request &req) {
         Bounds2f r;
         bool behind = false;
         for (int c = 0; c < 8; ++c) {
-            Vec3 p = transformPoint(m, Vec3(v[(c & 1)], v[2 + ((c >> 1) & 1)], v[4 + ((c >> 2) & 1)]));
+            Vec3 p =
+                transformPoint(m, Vec3(v[(c & 1)], v[2 + ((c >> 1) & 1)], v[4 + ((c >> 2) & 1)]));
             if (p.z <= 0) behind = true;
             Vec3 q = cam.rasterFromCamera(p);
             r.extend(Vec2(q.x, q.y));
         }
-        mutableAttributes().detailArea =
-            behind ? 1e38f : (r.hi.x - r.lo.x) * (r.hi.y - r.lo.y);
+        mutableAttributes().detailArea = behind ? 1e38f : (r.hi.x - r.lo.x) * (r.hi.y - r.lo.y);
         return true;
     }
     if (n == "DetailRange") {
@@ -411,7 +437,8 @@ void RiContext::applyTransform(const Request &req, const Mat4 &m, bool replace) 
         if (!motion_.shapes.empty())
             throw RibError(req.where, "motion block mixes geometry and transforms");
         if (!motion_.transforms.empty() && motion_.transformKind != req.name)
-            throw RibError(req.where, "motion block mixes " + motion_.transformKind + " and " + req.name);
+            throw RibError(req.where,
+                           "motion block mixes " + motion_.transformKind + " and " + req.name);
         motion_.transformKind = req.name;
         motion_.transforms.push_back(m);
         return;
@@ -446,8 +473,8 @@ bool RiContext::handleTransforms(const Request &req) {
         auto v = numberArgs(req, 4);
         glm::dvec3 axis(v[1], v[2], v[3]);
         if (glm::length(axis) == 0) throw RibError(req.where, "Rotate: zero axis");
-        applyTransform(req, glm::rotate(Mat4(1.0), glm::radians(double(v[0])), glm::normalize(axis)),
-                       false);
+        applyTransform(
+            req, glm::rotate(Mat4(1.0), glm::radians(double(v[0])), glm::normalize(axis)), false);
         return true;
     }
     if (n == "Skew") {
@@ -455,7 +482,8 @@ bool RiContext::handleTransforms(const Request &req) {
         // RI Skew: shear parallel to a2 so that a1 turns by the angle toward a2. With
         // alpha = angle(a1, a2) the shear factor is cot(alpha - angle) - cot(alpha).
         glm::dvec3 a1(v[1], v[2], v[3]), a2(v[4], v[5], v[6]);
-        if (glm::length(a1) == 0 || glm::length(a2) == 0) throw RibError(req.where, "Skew: zero axis");
+        if (glm::length(a1) == 0 || glm::length(a2) == 0)
+            throw RibError(req.where, "Skew: zero axis");
         a1 = glm::normalize(a1);
         a2 = glm::normalize(a2);
         double cosA = std::clamp(glm::dot(a1, a2), -1.0, 1.0), alpha = std::acos(cosA);
@@ -497,8 +525,10 @@ bool RiContext::handleTransforms(const Request &req) {
         auto it = coordinateSystems_.find(name);
         if (it == coordinateSystems_.end())
             throw RibError(req.where, "CoordSysTransform: no coordinate system \"" + name + "\"");
-        if (motion_.active) applyTransform(req, it->second.matrices[0], true);
-        else transform_ = it->second;
+        if (motion_.active)
+            applyTransform(req, it->second.matrices[0], true);
+        else
+            transform_ = it->second;
         return true;
     }
     return false;

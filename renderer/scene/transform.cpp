@@ -42,8 +42,10 @@ std::vector<float> mergeTimes(const std::vector<float> &a, const std::vector<flo
     size_t i = 0, j = 0;
     while (i < a.size() || j < b.size()) {
         float v;
-        if (j >= b.size() || (i < a.size() && a[i] < b[j])) v = a[i++];
-        else if (i >= a.size() || b[j] < a[i]) v = b[j++];
+        if (j >= b.size() || (i < a.size() && a[i] < b[j]))
+            v = a[i++];
+        else if (i >= a.size() || b[j] < a[i])
+            v = b[j++];
         else {
             v = a[i++];
             ++j;

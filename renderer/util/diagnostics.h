@@ -17,13 +17,15 @@ struct SourceLocation {
 
 // Thrown for bad user input; the CLI turns it into "FILE:LINE: error: ..." and exit status 1.
 class RibError : public std::runtime_error {
-public:
+  public:
     RibError(const SourceLocation &where, const std::string &message)
-        : std::runtime_error(where.str() + ": error: " + message), where_(where), message_(message) {}
+        : std::runtime_error(where.str() + ": error: " + message),
+          where_(where),
+          message_(message) {}
     const SourceLocation &where() const { return where_; }
     const std::string &message() const { return message_; }
 
-private:
+  private:
     SourceLocation where_;
     std::string message_;
 };
@@ -31,7 +33,7 @@ private:
 // Collects warnings; "once" warnings are printed for the first request of a kind only.
 // Thread-safe because buckets warn from worker threads.
 class Diagnostics {
-public:
+  public:
     explicit Diagnostics(std::ostream *out = nullptr) : out_(out) {}
     void warning(const SourceLocation &where, const std::string &message);
     void warningOnce(const std::string &key, const SourceLocation &where,
@@ -44,7 +46,7 @@ public:
     }
     void setQuiet(bool quiet) { quiet_ = quiet; }
 
-private:
+  private:
     void emit(const std::string &text);
     std::ostream *out_;
     bool quiet_ = false;

@@ -23,7 +23,7 @@ inline uint64_t hashValues(uint64_t a, uint64_t b = 0, uint64_t c = 0, uint64_t 
 
 // PCG32 (O'Neill), deterministic and cheap to seed per pixel.
 class Rng {
-public:
+  public:
     explicit Rng(uint64_t seed, uint64_t stream = 1) {
         state_ = 0;
         inc_ = (stream << 1u) | 1u;
@@ -42,7 +42,7 @@ public:
     float uniform() { return float(next() >> 8) * 0x1p-24f; }
     uint32_t below(uint32_t n) { return uint32_t((uint64_t(next()) * n) >> 32); }
 
-private:
+  private:
     uint64_t state_, inc_;
 };
 
