@@ -264,7 +264,6 @@ ShapeList buildPolygons(const std::vector<std::vector<std::vector<int>>> &polygo
         const auto &loops = polygons[p];
         // Face-varying index of each (loop, corner): corners are numbered in order.
         std::map<std::pair<size_t, size_t>, int> fv;
-        std::vector<int> flatIndex;  // vertex index per flattened corner
         size_t c = cornerBase;
         for (size_t l = 0; l < loops.size(); ++l)
             for (size_t k = 0; k < loops[l].size(); ++k) fv[{l, k}] = int(c++);

@@ -195,7 +195,6 @@ void RiContext::handle(const Request &req) {
         if (defining_) throw RibError(req.where, "ObjectBegin inside an object definition");
         pushBlock(Block::Object, req.where);
         pushState(false);
-        currentObject_ = handle;
         objects_[handle].clear();
         defining_ = &objects_[handle];
         objectBase_ = attributes_;
@@ -321,7 +320,6 @@ void RiContext::worldEnd(const Request &req) {
     scene_.parseSeconds = std::chrono::duration<double>(now - lastFrameEnd_).count();
     lastFrameEnd_ = now;
     if (onJob_) onJob_(Job{std::make_shared<const Scene>(std::move(scene_)), {}});
-    ++framesRendered_;
     scene_.primitives.clear();
     scene_.lights.clear();
     popState(true, true);
@@ -376,11 +374,11 @@ void RiContext::addShapes(const Request &req, ShapeList shapes) {
         motion_.shapes.push_back(std::move(shapes));
         return;
     }
-    if (!detailVisible(req)) return;
+    if (!detailVisible()) return;
     for (auto &s : shapes) emitPrimitive({s}, {0.0f}, req.where);
 }
 
-bool RiContext::detailVisible(const Request &) {
+bool RiContext::detailVisible() const {
     const Attributes &a = *attributes_;
     if (a.detailArea < 0 || !a.hasDetailRange) return true;
     // Without transitions blending: the representation whose range holds the detail.

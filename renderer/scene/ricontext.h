@@ -35,7 +35,6 @@ class RiContext {
     void handle(const Request &req);
     // Checks that every block is closed; call at the end of the input.
     void finish(const SourceLocation &where);
-    int framesRendered() const { return framesRendered_; }
 
   private:
     enum class Block { Frame, World, Attribute, Transform, Object, Motion, Solid };
@@ -74,7 +73,7 @@ class RiContext {
     void addPrimitive(Primitive prim);
     void worldBegin(const Request &req);
     void worldEnd(const Request &req);
-    bool detailVisible(const Request &req);
+    bool detailVisible() const;
     std::vector<std::string> searchPath(const std::string &kind) const;
     Mat4 currentCameraFromObject() const;
 
@@ -93,7 +92,6 @@ class RiContext {
     std::vector<SourceLocation> blockStarts_;
     bool inWorld_ = false;
     int frame_ = 0;
-    int framesRendered_ = 0;
     std::map<std::string, TransformKeys> coordinateSystems_;  // named, in world space
 
     Scene scene_;
@@ -101,11 +99,9 @@ class RiContext {
     std::vector<LightInstance> cameraLights_;  // declared before WorldBegin
     MotionState motion_;
     std::map<std::string, std::vector<Prototype>> objects_;
-    std::string currentObject_;
     std::vector<Prototype> *defining_ = nullptr;
     std::shared_ptr<const Attributes> objectBase_;
     TransformKeys objectTransform_;
-    std::optional<Bounds3f> detailBound_;
     int nextPrimitiveId_ = 0;
     std::chrono::steady_clock::time_point lastFrameEnd_ = std::chrono::steady_clock::now();
 };
