@@ -153,6 +153,39 @@ class PlasticSurface : public SurfaceShader {
     std::string texturename_;
 };
 
+// Stratified half vectors of the lobe cos(N,H)^n about Nf, k x k of them, jittered from a hash
+// of the point so the answer is the same on every run and thread: calls f(H) for each.
+template <typename F>
+void forLobeHalfVectors(const Vec3 &P, const Vec3 &Nf, float n, int k, uint64_t salt, F &&f) {
+    Vec3 t, bt;
+    frameAround(Nf, &t, &bt);
+    uint32_t bits[3];
+    std::memcpy(bits, &P, sizeof bits);
+    Rng rng(hashValues(bits[0], bits[1], bits[2], salt));
+    for (int sj = 0; sj < k; ++sj)
+        for (int si = 0; si < k; ++si) {
+            Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k, (sj + rng.uniform()) / k, n);
+            f(h.x * t + h.y * bt + h.z * Nf);
+        }
+}
+
+// The mirror of the view about H, folded back above the surface when the lobe dips below it.
+inline Vec3 lobeReflection(const View &view, const Vec3 &H) {
+    Vec3 R = glm::reflect(-view.V, H);
+    if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
+    return R;
+}
+
+// An environment lookup of a camera-space direction, filtered over an angle `width` (radians).
+inline Color environmentLookup(const TextureService &textures, const std::string &name,
+                               const ShadingBatch &b, const Vec3 &dir, float width) {
+    Vec3 w = glm::normalize(transformVector(b.worldFromCamera, dir)), u, v;
+    frameAround(w, &u, &v);
+    float env[3] = {0, 0, 0};
+    textures.environment(name, w, u * width, v * width, 3, env);
+    return Color(env[0], env[1], env[2]);
+}
+
 // Gloss (the paper's 2.1): reflection directions sampled over the same lobe that makes the
 // highlight, each environment lookup filtered to its share of the lobe; their plain average is
 // the reflection, so a uniform environment comes back unchanged at every roughness.
@@ -178,26 +211,10 @@ class GlossySurface : public SurfaceShader {
             Color c = b.Cs[i] * (Ka_ * illum.ambient(i) + Kd_ * illum.diffuse(i, view.Nf)) +
                       Ks_ * illum.specular(i, view.Nf, view.V, roughness_);
             if (!envname_.empty() && Kr_ != 0) {
-                Vec3 t, bt;
-                frameAround(view.Nf, &t, &bt);
-                uint32_t bits[3];
-                std::memcpy(bits, &b.P[i], sizeof bits);
-                Rng rng(hashValues(bits[0], bits[1], bits[2], 17));
                 Color sum(0.0f);
-                for (int sj = 0; sj < k; ++sj)
-                    for (int si = 0; si < k; ++si) {
-                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k,
-                                                      (sj + rng.uniform()) / k, n);
-                        Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
-                        Vec3 R = glm::reflect(-view.V, H);
-                        if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
-                        Vec3 Rw = glm::normalize(transformVector(b.worldFromCamera, R));
-                        Vec3 u, w;
-                        frameAround(Rw, &u, &w);
-                        float env[3] = {0, 0, 0};
-                        textures.environment(envname_, Rw, u * share, w * share, 3, env);
-                        sum += Color(env[0], env[1], env[2]);
-                    }
+                forLobeHalfVectors(b.P[i], view.Nf, n, k, 17, [&](const Vec3 &H) {
+                    sum += environmentLookup(textures, envname_, b, lobeReflection(view, H), share);
+                });
                 c += Kr_ * sum / float(k * k);
             }
             b.Oi[i] = b.Os[i];
@@ -231,31 +248,16 @@ class GlassSurface : public SurfaceShader {
             View view(b, i);
             Color c(0.0f);
             if (!envname_.empty()) {
-                Vec3 t, bt;
-                frameAround(view.Nf, &t, &bt);
-                uint32_t bits[3];
-                std::memcpy(bits, &b.P[i], sizeof bits);
-                Rng rng(hashValues(bits[0], bits[1], bits[2], 23));
                 Color reflected(0.0f), transmitted(0.0f);
-                auto lookup = [&](Vec3 dir) {
-                    Vec3 w = glm::normalize(transformVector(b.worldFromCamera, dir)), u, v;
-                    frameAround(w, &u, &v);
-                    float env[3] = {0, 0, 0};
-                    textures.environment(envname_, w, u * share, v * share, 3, env);
-                    return Color(env[0], env[1], env[2]);
-                };
-                for (int sj = 0; sj < k; ++sj)
-                    for (int si = 0; si < k; ++si) {
-                        Vec3 h = sampleLobeHalfVector((si + rng.uniform()) / k,
-                                                      (sj + rng.uniform()) / k, n);
-                        Vec3 H = h.x * t + h.y * bt + h.z * view.Nf;
-                        Vec3 R = glm::reflect(-view.V, H);
-                        if (glm::dot(R, view.Nf) < 0) R -= 2 * glm::dot(R, view.Nf) * view.Nf;
-                        Vec3 T = glm::refract(-view.V, H, 1 / ior_);
-                        reflected += lookup(R);
-                        // Total internal reflection sends the light back: reflect instead.
-                        transmitted += glm::dot(T, T) > 0 ? lookup(T) : lookup(R);
-                    }
+                forLobeHalfVectors(b.P[i], view.Nf, n, k, 23, [&](const Vec3 &H) {
+                    Vec3 R = lobeReflection(view, H);
+                    Vec3 T = glm::refract(-view.V, H, 1 / ior_);
+                    Color r = environmentLookup(textures, envname_, b, R, share);
+                    reflected += r;
+                    // Total internal reflection sends the light back: reflect instead.
+                    transmitted +=
+                        glm::dot(T, T) > 0 ? environmentLookup(textures, envname_, b, T, share) : r;
+                });
                 float inv = 1.0f / float(k * k);
                 c = Kr_ * reflected * inv + Kt_ * transmitted * inv * b.Cs[i];
             }
