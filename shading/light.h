@@ -31,6 +31,13 @@ std::shared_ptr<LightShader> makeLightShader(const std::string &name, const Para
                                              const Mat4 &worldFromCamera = Mat4(1.0),
                                              const SourceLocation &where = {});
 
+class ShadowMap;
+struct ShadowLookup;
+// A spotlight seen through a map the renderer made for it (automatic shadows).
+std::shared_ptr<LightShader> makeMappedSpotLight(const ParamList &params, const Mat4 &cameraFromLight,
+                                                 const Mat4 &worldFromCamera,
+                                                 std::shared_ptr<const ShadowMap> map);
+
 struct LightList {
     std::vector<const LightShader *> lights;
 };

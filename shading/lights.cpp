@@ -112,17 +112,19 @@ class ShadowedLight : public LightShader {
   public:
     ShadowedLight(std::shared_ptr<LightShader> inner, std::vector<std::string> maps,
                   ShadowLookup lookup, const Mat4 &worldFromCamera, Vec3 lightWorld,
-                  SourceLocation where)
+                  SourceLocation where, std::shared_ptr<const ShadowMap> preset = nullptr)
         : inner_(std::move(inner)),
           maps_(std::move(maps)),
           lookup_(lookup),
           worldFromCamera_(worldFromCamera),
           lightWorld_(lightWorld),
-          where_(std::move(where)) {}
+          where_(std::move(where)),
+          preset_(std::move(preset)) {}
     void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
                     const TextureService &textures) const override {
         inner_->illuminate(n, P, L, Cl, textures);
         std::vector<std::shared_ptr<const ShadowMap>> maps;
+        if (preset_) maps.push_back(preset_);
         for (const std::string &m : maps_)
             maps.push_back(m.empty() ? nullptr : textures.shadowMap(m, where_));
         for (int i = 0; i < n; ++i) {
@@ -147,9 +149,29 @@ class ShadowedLight : public LightShader {
     Mat4 worldFromCamera_;
     Vec3 lightWorld_;
     SourceLocation where_;
+    std::shared_ptr<const ShadowMap> preset_;  // a map the renderer made, instead of named files
 };
 
+ShadowLookup lookupParams(const ParamList &p) {
+    ShadowLookup lookup;
+    lookup.samples = int(p.getFloat("samples", float(lookup.samples)));
+    lookup.blur = p.getFloat("blur", lookup.blur);
+    lookup.bias = p.getFloat("bias", lookup.bias);
+    lookup.width = p.getFloat("width", lookup.width);
+    return lookup;
+}
+
 }  // namespace
+
+std::shared_ptr<LightShader> makeMappedSpotLight(const ParamList &p, const Mat4 &cameraFromLight,
+                                                 const Mat4 &worldFromCamera,
+                                                 std::shared_ptr<const ShadowMap> map) {
+    Vec3 from =
+        transformPoint(worldFromCamera * cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));
+    return std::make_shared<ShadowedLight>(makePlainLight("spotlight", p, cameraFromLight),
+                                           std::vector<std::string>{}, lookupParams(p),
+                                           worldFromCamera, from, SourceLocation{}, std::move(map));
+}
 
 std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const ParamList &p,
                                              const Mat4 &cameraFromLight,
@@ -162,11 +184,7 @@ std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const 
     if (shadowed) name += "light";
     std::shared_ptr<LightShader> plain = makePlainLight(name, p, cameraFromLight);
     if (shadowed && plain) {
-        ShadowLookup lookup;
-        lookup.samples = int(p.getFloat("samples", float(lookup.samples)));
-        lookup.blur = p.getFloat("blur", lookup.blur);
-        lookup.bias = p.getFloat("bias", lookup.bias);
-        lookup.width = p.getFloat("width", lookup.width);
+        ShadowLookup lookup = lookupParams(p);
         std::vector<std::string> maps;
         if (name == "pointlight") {
             for (const char *face : {"sfpx", "sfnx", "sfpy", "sfny", "sfpz", "sfnz"})

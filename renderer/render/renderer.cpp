@@ -14,6 +14,7 @@
 #include "renderer/film/film.h"
 #include "renderer/film/output.h"
 #include "renderer/hider/hider.h"
+#include "renderer/render/automaps.h"
 #include "renderer/render/shadegrid.h"
 #include "renderer/scene/camera.h"
 #include "shading/texture.h"
@@ -78,6 +79,28 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
 
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics) {
+    // Lights that want automatic shadows get their maps first, from the same pipeline.
+    if (std::any_of(scene.lights.begin(), scene.lights.end(),
+                    [](const LightInstance &l) { return l.autoShadows; })) {
+        auto t0 = Clock::now();
+        Scene withMaps = scene;
+        int maps = 0;
+        Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
+        for (LightInstance &light : withMaps.lights) {
+            if (!light.autoShadows) continue;
+            auto map = renderSpotShadowMap(scene, light, settings, diagnostics);
+            light.shader =
+                makeMappedSpotLight(light.params, light.cameraFromLight, worldFromCamera, map);
+            light.autoShadows = false;
+            ++maps;
+        }
+        double mapSeconds = seconds(t0, Clock::now());
+        FrameResult r = renderFrame(withMaps, settings, diagnostics);
+        r.stats.shadowMaps = maps;
+        r.stats.shadowMapSeconds = mapSeconds;
+        r.stats.total += mapSeconds;
+        return r;
+    }
     auto start = Clock::now();
     const Options &options = scene.options;
     FrameStats stats;
@@ -260,28 +283,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     auto t0 = Clock::now();
     DisplayMatrices matrices;
     matrices.cameraFromWorld = options.cameraFromWorld.matrices[0];
-    {
-        // Screen space of the lookup: projection then the screen window, to [-1, 1].
-        Mat4 screenFromCamera(1.0);
-        float sw[4];
-        options.effectiveScreenWindow(sw);
-        double sx = 2.0 / (sw[1] - sw[0]), sy = 2.0 / (sw[3] - sw[2]);
-        double ox = -(sw[1] + sw[0]) / (sw[1] - sw[0]), oy = -(sw[3] + sw[2]) / (sw[3] - sw[2]);
-        if (camera.projection == ProjectionKind::Perspective) {
-            // Homogeneous: x' = s x, w' = z.
-            screenFromCamera = Mat4(0.0);
-            screenFromCamera[0][0] = camera.screenScale * sx;
-            screenFromCamera[1][1] = camera.screenScale * sy;
-            screenFromCamera[2][0] = ox;
-            screenFromCamera[2][1] = oy;
-            screenFromCamera[2][2] = 1;
-            screenFromCamera[2][3] = 1;
-        } else {
-            screenFromCamera[0][0] = sx, screenFromCamera[1][1] = sy;
-            screenFromCamera[3][0] = ox, screenFromCamera[3][1] = oy;
-        }
-        matrices.screenFromWorld = screenFromCamera * matrices.cameraFromWorld;
-    }
+    matrices.screenFromWorld = camera.screenFromCamera() * matrices.cameraFromWorld;
     for (size_t d = 0; d < options.displays.size(); ++d) {
         DisplaySpec display = options.displays[d];
         if (d == 0 && !settings.outputOverride.empty()) display.name = settings.outputOverride;

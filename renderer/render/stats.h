@@ -13,6 +13,8 @@ struct FrameStats {
     uint64_t primitives = 0, grids = 0, micropolygons = 0, shadedPoints = 0, samples = 0,
              sampleTests = 0, sampleHits = 0;
     int motionPrimitives = 0;
+    int shadowMaps = 0;  // automatic shadow maps rendered before the frame
+    double shadowMapSeconds = 0;
     bool cameraMotion = false, depthOfField = false;
     uint64_t memoryPeakBytes = 0;
 };

@@ -35,7 +35,9 @@ struct Attributes {
     std::vector<bool> lightsOn;  // indexed by scene light index
     // GeometricApproximation: blurred geometry dices coarser (see Dicer::lineRate).
     float motionFactor = 1, focusFactor = 1;
-    bool castsShadows = true;
+    // Attribute "light": lights declared now get their shadow maps rendered before the frame.
+    bool lightShadows = false;
+    int shadowMapSize = 512;
     float detailArea = -1;  // raster area of the Detail bound, -1 when none was given
     bool hasDetailRange = false;
     float detailRange[4] = {0, 0, 1e38f, 1e38f};

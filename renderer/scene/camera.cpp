@@ -4,6 +4,27 @@
 
 namespace penumbra {
 
+Mat4 Camera::screenFromCamera() const {
+    const float *sw = screenWindow;
+    double sx = 2.0 / (sw[1] - sw[0]), sy = 2.0 / (sw[3] - sw[2]);
+    double ox = -(sw[1] + sw[0]) / (sw[1] - sw[0]), oy = -(sw[3] + sw[2]) / (sw[3] - sw[2]);
+    Mat4 m(1.0);
+    if (projection == ProjectionKind::Perspective) {
+        // x' = s x + o z, w' = z: the screen position is (x'/w', y'/w').
+        m = Mat4(0.0);
+        m[0][0] = screenScale * sx;
+        m[1][1] = screenScale * sy;
+        m[2][0] = ox;
+        m[2][1] = oy;
+        m[2][2] = 1;
+        m[2][3] = 1;
+    } else {
+        m[0][0] = sx, m[1][1] = sy;
+        m[3][0] = ox, m[3][1] = oy;
+    }
+    return m;
+}
+
 Camera Camera::fromOptions(const Options &o) {
     Camera c;
     c.projection = o.projection;

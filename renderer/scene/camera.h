@@ -35,6 +35,8 @@ struct Camera {
     float cocRadiusX(float z) const {
         return lensRadius * (1 / focalDistance - 1 / z) * screenScale * rasterPerScreenX();
     }
+    // The [-1, 1] screen of shadow lookups (homogeneous for perspective: w = z).
+    Mat4 screenFromCamera() const;
     float cocRadiusY(float z) const {
         return lensRadius * (1 / focalDistance - 1 / z) * screenScale * rasterPerScreenY();
     }

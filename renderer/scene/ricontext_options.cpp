@@ -322,7 +322,23 @@ bool RiContext::handleAttributes(const Request &req) {
                                          name + "\" is not supported; it gives no light");
         std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
         int index = int(lights.size());
-        lights.push_back({shader, name});
+        LightInstance light;
+        light.shader = shader;
+        light.name = name;
+        // Automatic maps: a spotlight with Attribute "light" "shadows" "on" (see renderer).
+        if (attributes_->lightShadows && n == "LightSource" &&
+            (name == "spotlight" || name == "shadowspot") && inWorld_) {
+            light.autoShadows = true;
+            light.params = p;
+            light.cameraFromLight = currentCameraFromObject();
+            light.mapSize = attributes_->shadowMapSize;
+            light.where = req.where;
+        } else if (attributes_->lightShadows && n == "LightSource") {
+            diagnostics_.warningOnce("autoshadow:" + name, req.where,
+                                     "automatic shadow maps are made for spotlights only; \"" +
+                                         name + "\" stays unshadowed");
+        }
+        lights.push_back(light);
         lightHandles_[handle] = index;
         Attributes &a = mutableAttributes();
         if (int(a.lightsOn.size()) <= index) a.lightsOn.resize(index + 1, false);
@@ -421,7 +437,13 @@ bool RiContext::handleAttributes(const Request &req) {
             mutableAttributes().name = p.getString("name", attributes_->name);
         } else if (name == "light") {
             std::string s = p.getString("shadows", "");
-            if (!s.empty()) mutableAttributes().castsShadows = s == "on";
+            if (!s.empty()) mutableAttributes().lightShadows = s == "on";
+            if (const Param *size = p.find("shadowmapsize"); size && !size->floats.empty()) {
+                if (size->floats[0] < 8 || size->floats[0] > 8192)
+                    throw RibError(req.where,
+                                   "Attribute \"light\" \"shadowmapsize\" must lie in 8..8192");
+                mutableAttributes().shadowMapSize = int(size->floats[0]);
+            }
         } else if (name != "displacementbound" && name != "render" && name != "visibility" &&
                    name != "trace" && name != "cull" && name != "dice" && name != "shade") {
             diagnostics_.warningOnce("attribute:" + name, req.where,

@@ -13,6 +13,12 @@ namespace penumbra {
 struct LightInstance {
     std::shared_ptr<LightShader> shader;  // nullptr for a light we could not build
     std::string name;
+    // Automatic shadows: the renderer renders the light's map and rebuilds its shader with it.
+    bool autoShadows = false;
+    ParamList params;
+    Mat4 cameraFromLight{1.0};
+    int mapSize = 512;
+    SourceLocation where;
 };
 
 struct Scene {
