@@ -18,13 +18,17 @@ TextureService::~TextureService() { OIIO::TextureSystem::destroy(system_); }
 
 std::string TextureService::resolve(const std::string &name) const {
     namespace fs = std::filesystem;
+    // Resolved once per name: lookups run per shading point, a filesystem check each is costly.
+    std::lock_guard lock(pathMutex_);
+    if (auto it = paths_.find(name); it != paths_.end()) return it->second;
+    std::string found;
     std::error_code ec;
-    if (fs::exists(name, ec)) return name;
-    for (const std::string &dir : searchPath_) {
-        fs::path p = fs::path(dir) / name;
-        if (fs::exists(p, ec)) return p.string();
+    if (fs::exists(name, ec)) found = name;
+    for (size_t i = 0; found.empty() && i < searchPath_.size(); ++i) {
+        fs::path p = fs::path(searchPath_[i]) / name;
+        if (fs::exists(p, ec)) found = p.string();
     }
-    return {};
+    return paths_[name] = found;
 }
 
 std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &name,

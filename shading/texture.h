@@ -43,7 +43,8 @@ class TextureService {
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;
     OIIO::TextureSystem *system_;
-    mutable std::mutex shadowMutex_;
+    mutable std::mutex pathMutex_, shadowMutex_;
+    mutable std::map<std::string, std::string> paths_;
     mutable std::map<std::string, std::shared_ptr<const ShadowMap>> shadowMaps_;
 };
 

@@ -10,6 +10,7 @@
 #include "shading/sampling.h"
 #include "shading/surface.h"
 #include "shading/texture.h"
+#include "shading_helpers.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -33,8 +34,6 @@ std::string latlong(const std::string &name, bool halfBright) {
 // One point facing the viewer (N = -z, I = +z), shaded by glossy with only its reflection, or
 // by glass with only its transmission.
 Color shadePoint(const std::string &surface, const std::string &env, float roughness, Vec3 N) {
-    Diagnostics diag;
-    TextureService textures(diag);
     ParamList p;
     auto add = [&](const char *name, float v) {
         Param q;
@@ -49,17 +48,7 @@ Color shadePoint(const std::string &surface, const std::string &env, float rough
     e.name = "envname";
     e.strings = {env};
     p.params.push_back(e);
-    Vec3 P(0.1f, 0.2f, 3), I(0, 0, 1);
-    float zero = 0;
-    Color Cs(1.0f), Os(1.0f), Ci, Oi;
-    ShadingBatch b;
-    b.size = 1;
-    b.P = &P, b.N = &N, b.Ng = &N, b.I = &I, b.dPdu = &P, b.dPdv = &P;
-    b.u = b.v = b.s = b.t = &zero;
-    b.dsdx = b.dtdx = b.dsdy = b.dtdy = &zero;
-    b.Cs = &Cs, b.Os = &Os, b.Ci = &Ci, b.Oi = &Oi;
-    makeSurfaceShader(surface, p)->shade(b, LightList{}, textures);
-    return Ci;
+    return test::shadeOnePoint(surface, p, LightList{}, Vec3(0.1f, 0.2f, 3), N, Color(1.0f));
 }
 
 Color reflect(const std::string &env, float roughness, Vec3 N = Vec3(0, 0, -1)) {

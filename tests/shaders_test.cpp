@@ -3,6 +3,7 @@
 #include "shading/illuminance.h"
 #include "shading/surface.h"
 #include "shading/texture.h"
+#include "shading_helpers.h"
 
 using namespace penumbra;
 
@@ -12,21 +13,9 @@ namespace {
 Color shadeOne(const std::string &surface, const ParamList &params,
                const std::vector<std::shared_ptr<LightShader>> &lights,
                Color Cs = Color(0.5f, 0.2f, 0.1f)) {
-    Diagnostics diag;
-    TextureService textures(diag);
-    Vec3 P(0, 0, 0), N(0, 0, -1), I(0, 0, 1);
-    float zero = 0;
-    Color Os(1.0f), Ci, Oi;
-    ShadingBatch b;
-    b.size = 1;
-    b.P = &P, b.N = &N, b.Ng = &N, b.I = &I, b.dPdu = &P, b.dPdv = &P;
-    b.u = b.v = b.s = b.t = &zero;
-    b.dsdx = b.dtdx = b.dsdy = b.dtdy = &zero;
-    b.Cs = &Cs, b.Os = &Os, b.Ci = &Ci, b.Oi = &Oi;
     LightList list;
     for (const auto &l : lights) list.lights.push_back(l.get());
-    makeSurfaceShader(surface, params)->shade(b, list, textures);
-    return Ci;
+    return test::shadeOnePoint(surface, params, list, Vec3(0, 0, 0), Vec3(0, 0, -1), Cs);
 }
 
 ParamList params(std::initializer_list<std::pair<const char *, float>> values) {

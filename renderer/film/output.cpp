@@ -85,17 +85,18 @@ bool writeDisplay(const DisplaySpec &d, const Film &film, const Options &options
     std::string format = formatFor(d);
     Quantize q;
     bool onlyDepth = wanted.size() == 1 && wanted[0] == "z";
+    auto aovIt = options.aovQuantize.find(wanted[0]);
+    const Quantize *aov = aovIt != options.aovQuantize.end() ? &aovIt->second : nullptr;
     if (d.quantizeSet)
         q = d.quantize;
     else if (depthFile || onlyDepth)
         q = options.depthQuantize;
-    else if (names.size() == 1 && options.aovQuantize.count(wanted[0]))
-        q = options.aovQuantize.at(wanted[0]);
+    else if (aov && names.size() == 1)
+        q = *aov;
     else if (format == "openexr")
         q = Quantize{0, 0, 0, 0};
-    else if (film.layout().find(wanted[0]))
-        q = options.aovQuantize.count(wanted[0]) ? options.aovQuantize.at(wanted[0])
-                                                 : options.colorQuantize;
+    else if (aov && film.layout().find(wanted[0]))
+        q = *aov;
     else
         q = options.colorQuantize;
     if (format == "png" && q.isFloat()) q = options.colorQuantize;  // PNG holds no floats

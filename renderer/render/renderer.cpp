@@ -152,12 +152,12 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
     std::vector<std::vector<int>> bucketPieces(size_t(bx) * by);
     std::unique_ptr<PieceSlot[]> slots(new PieceSlot[pieces.size()]);
+    const PixelRect grow = film.sampleRect({0, 0, 0, 0});  // the filter margin only
     for (size_t p = 0; p < pieces.size(); ++p) {
         // Clamped first: a piece that passes behind the eye has an unbounded raster bound.
         Bounds2f r = pieces[p].rasterBound;
         r.lo = glm::clamp(r.lo, Vec2(-1e8f), Vec2(1e8f));
         r.hi = glm::clamp(r.hi, Vec2(-1e8f), Vec2(1e8f));
-        PixelRect grow = film.sampleRect({0, 0, 0, 0});  // margin only
         int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0,
             x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
         int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0,
