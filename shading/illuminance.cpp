@@ -1,21 +1,30 @@
 #include "shading/illuminance.h"
 
+#include <algorithm>
+
 namespace penumbra {
 
 Illuminance::Illuminance(const ShadingBatch &batch, const LightList &lights,
                          const TextureService &textures)
     : size_(batch.size), ambient_(batch.size, Color(0.0f)) {
-    std::vector<Vec3> L(batch.size);
-    std::vector<Color> Cl(batch.size);
+    std::vector<Vec3> L;
+    std::vector<Color> Cl;
     for (const LightShader *light : lights.lights) {
-        light->illuminate(batch.size, batch.P, L.data(), Cl.data(), textures);
+        int samples = std::max(1, light->sampleCount()), n = size_;
+        L.resize(size_t(n) * samples);
+        Cl.resize(size_t(n) * samples);
+        light->illuminate(n, batch.P, L.data(), Cl.data(), textures);
         if (light->isAmbient()) {
-            for (int i = 0; i < size_; ++i) ambient_[i] += Cl[i];
-        } else {
+            for (int i = 0; i < n; ++i) ambient_[i] += Cl[i];
+            continue;
+        }
+        // Each sample of an area light is a light of its own to the lighting functions.
+        for (int k = 0; k < samples; ++k) {
             // Keep normalised directions: every lighting function wants them.
-            for (Vec3 &l : L) l = safeNormalize(l);
-            L_.push_back(L);
-            Cl_.push_back(Cl);
+            std::vector<Vec3> Lk(L.begin() + size_t(k) * n, L.begin() + size_t(k + 1) * n);
+            for (Vec3 &l : Lk) l = safeNormalize(l);
+            L_.push_back(std::move(Lk));
+            Cl_.emplace_back(Cl.begin() + size_t(k) * n, Cl.begin() + size_t(k + 1) * n);
         }
     }
 }

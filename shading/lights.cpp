@@ -112,7 +112,7 @@ class ShadowedLight : public LightShader {
   public:
     ShadowedLight(std::shared_ptr<LightShader> inner, std::vector<std::string> maps,
                   ShadowLookup lookup, const Mat4 &worldFromCamera, Vec3 lightWorld,
-                  SourceLocation where, std::shared_ptr<const ShadowMap> preset = nullptr)
+                  SourceLocation where, std::vector<std::shared_ptr<const ShadowMap>> preset = {})
         : inner_(std::move(inner)),
           maps_(std::move(maps)),
           lookup_(lookup),
@@ -123,10 +123,12 @@ class ShadowedLight : public LightShader {
     void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
                     const TextureService &textures) const override {
         inner_->illuminate(n, P, L, Cl, textures);
-        std::vector<std::shared_ptr<const ShadowMap>> maps;
-        if (preset_) maps.push_back(preset_);
+        auto t0 = LookupCounter::Clock::now();
+        std::vector<std::shared_ptr<const ShadowMap>> maps = preset_;
         for (const std::string &m : maps_)
             maps.push_back(m.empty() ? nullptr : textures.shadowMap(m, where_));
+        if (maps.empty()) return;
+        uint64_t lookups = 0;
         for (int i = 0; i < n; ++i) {
             if (Cl[i] == Color(0.0f)) continue;
             Vec3 Pw = transformPoint(worldFromCamera_, P[i]);
@@ -139,8 +141,11 @@ class ShadowedLight : public LightShader {
                 map = maps[2 * axis + (d[axis] < 0 ? 1 : 0)].get();
             }
             if (map) Cl[i] *= 1 - map->occlusion(Pw, lookup_);
+            lookups += map != nullptr;
         }
+        counter_.add(lookups, t0, LookupCounter::Clock::now());
     }
+    LightCounters counters() const override { return counter_.value(); }
 
   private:
     std::shared_ptr<LightShader> inner_;
@@ -149,7 +154,9 @@ class ShadowedLight : public LightShader {
     Mat4 worldFromCamera_;
     Vec3 lightWorld_;
     SourceLocation where_;
-    std::shared_ptr<const ShadowMap> preset_;  // a map the renderer made, instead of named files
+    // Maps the renderer made, instead of named files.
+    std::vector<std::shared_ptr<const ShadowMap>> preset_;
+    LookupCounter counter_;
 };
 
 ShadowLookup lookupParams(const ParamList &p) {
@@ -163,14 +170,17 @@ ShadowLookup lookupParams(const ParamList &p) {
 
 }  // namespace
 
-std::shared_ptr<LightShader> makeMappedSpotLight(const ParamList &p, const Mat4 &cameraFromLight,
-                                                 const Mat4 &worldFromCamera,
-                                                 std::shared_ptr<const ShadowMap> map) {
+std::shared_ptr<LightShader> makeMappedLight(const std::string &name, const ParamList &p,
+                                             const Mat4 &cameraFromLight,
+                                             const Mat4 &worldFromCamera,
+                                             std::vector<std::shared_ptr<const ShadowMap>> maps) {
     Vec3 from =
         transformPoint(worldFromCamera * cameraFromLight, pointParam(p, "from", Vec3(0, 0, 0)));
-    return std::make_shared<ShadowedLight>(makePlainLight("spotlight", p, cameraFromLight),
-                                           std::vector<std::string>{}, lookupParams(p),
-                                           worldFromCamera, from, SourceLocation{}, std::move(map));
+    auto plain = makePlainLight(name, p, cameraFromLight);
+    if (!plain) return nullptr;
+    return std::make_shared<ShadowedLight>(plain, std::vector<std::string>{}, lookupParams(p),
+                                           worldFromCamera, from, SourceLocation{},
+                                           std::move(maps));
 }
 
 std::shared_ptr<LightShader> makeLightShader(const std::string &fullName, const ParamList &p,

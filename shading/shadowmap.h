@@ -22,17 +22,18 @@ class ShadowMap {
     // Reads a depth map (zfile or MakeShadow output); empty `error` on success.
     static std::shared_ptr<ShadowMap> load(const std::string &path, std::string *error);
     ShadowMap(int w, int h, std::vector<float> depth, const Mat4 &cameraFromWorld,
-              const Mat4 &screenFromWorld)
-        : w_(w),
-          h_(h),
-          depth_(std::move(depth)),
-          cameraFromWorld_(cameraFromWorld),
-          screenFromWorld_(screenFromWorld) {}
+              const Mat4 &screenFromWorld);
 
     // The fraction of the filter region that is nearer to the light than P (world space):
     // 0 lit, 1 in shadow. Taps are stratified and jittered from a hash of P, so the answer is
     // the same on every run and every thread.
     float occlusion(const Vec3 &Pworld, const ShadowLookup &lookup) const;
+    // The fraction of a small rectangular light centred on this (perspective) map's eye that is
+    // hidden from P; halfSize is the light's half extent along the map's x and y axes, in world
+    // units. Percentage-closer soft shadows (Fernando 2005): the blocker search keeps only texels
+    // that can lie between P and the light, and their mean inverse depth sets the PCF width, so
+    // a straight edge casts a linear penumbra of exactly the geometric width.
+    float areaOcclusion(const Vec3 &Pworld, Vec2 halfSize, const ShadowLookup &lookup) const;
     float depthAt(int x, int y) const { return depth_[size_t(y) * w_ + x]; }
     int width() const { return w_; }
     int height() const { return h_; }
@@ -41,6 +42,12 @@ class ShadowMap {
     int w_, h_;
     std::vector<float> depth_;
     Mat4 cameraFromWorld_, screenFromWorld_;
+    double texelsPerTangentX_ = 0, texelsPerTangentY_ = 0;  // perspective maps
+    float nearestDepth_ = 0;  // of anything in the map: bounds the blocker search
+    // Minimum-depth pyramid (level 1 halves level 0, the map itself): bounds the blocker search
+    // near a point without visiting its texels.
+    std::vector<std::vector<float>> minLevels_;
+    float minDepth(int x0, int y0, int x1, int y1) const;
 };
 
 }  // namespace penumbra

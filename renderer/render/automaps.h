@@ -1,8 +1,11 @@
-// Automatic shadow maps: depth frames rendered from a light by the same pipeline, before the
-// frame that uses them (Attribute "light" "shadows" "on").
+// Lights that need the frame's geometry before it renders: automatic shadow maps (Attribute
+// "light" "shadows" "on") for spot, distant and point lights, and area lights, whose emitters
+// are primitives of the frame and whose maps are rendered from points spread over them.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <mutex>
 
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene.h"
@@ -13,10 +16,47 @@ namespace penumbra {
 // Camera-from-world of a camera at `from` looking at `to` (RenderMan: +z ahead, +y up).
 Mat4 lookAt(const Vec3 &from, const Vec3 &to);
 
-// The depth map of a spotlight: a square perspective view from "from" toward "to", wide enough
-// for the cone, at the light's shadowmapsize; what it sees is the scene without its lights.
-std::shared_ptr<ShadowMap> renderSpotShadowMap(const Scene &scene, const LightInstance &light,
-                                               const RenderSettings &settings,
-                                               Diagnostics &diagnostics);
+// What a depth map is rendered from.
+struct DepthView {
+    Mat4 lightFromWorld{1.0};
+    bool perspective = true;
+    float fov = 90;       // perspective: degrees, square
+    float halfWidth = 1;  // orthographic: half the side of the square, in world units
+    int size = 512;
+    int excludeAreaLight = -1;  // the area light whose emitter this map must not see
+    // Midpoint depth spares lit surfaces the bias; area lights need the true blocker depth.
+    DepthFilter depthFilter = DepthFilter::Midpoint;
+    // Jittered texel samples: edges fall anywhere within a texel, not on texel boundaries, so
+    // filtering over texels averages their position instead of rounding it.
+    bool jitter = false;
+};
+
+// Depth maps kept across the frames of a sequence, keyed by the view and by what the view sees,
+// so a map is rendered again only when something it sees moved or changed.
+class MapCache {
+  public:
+    std::shared_ptr<const ShadowMap> find(uint64_t key) const;
+    void insert(uint64_t key, std::shared_ptr<const ShadowMap> map);
+    int hits() const;
+
+  private:
+    mutable std::mutex mutex_;
+    std::map<uint64_t, std::shared_ptr<const ShadowMap>> maps_;
+    mutable int hits_ = 0;
+};
+
+// Renders the depth map of a view by the same pipeline: one sample per pixel, the view's depth
+// filter. With the shutter open, each texel's sample has its own time, so a
+// moving blocker leaves a time-averaged shadow instead of one position of it.
+std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
+                                                const RenderSettings &settings,
+                                                Diagnostics &diagnostics, bool *cached = nullptr);
+
+// The scene with every light built: automatic maps rendered and area lights given their
+// emitters. `stats` gets one entry per light with the maps rendered (or reused) and their time.
+Scene prepareLights(const Scene &scene, const RenderSettings &settings, Diagnostics &diagnostics,
+                    std::vector<LightStats> &stats);
+
+bool needsPreparation(const Scene &scene);
 
 }  // namespace penumbra

@@ -79,24 +79,19 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
 
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics) {
-    // Lights that want automatic shadows get their maps first, from the same pipeline.
-    if (std::any_of(scene.lights.begin(), scene.lights.end(),
-                    [](const LightInstance &l) { return l.autoShadows; })) {
+    // Lights that need the frame's geometry (automatic maps, area lights) are built first.
+    if (needsPreparation(scene)) {
         auto t0 = Clock::now();
-        Scene withMaps = scene;
-        int maps = 0;
-        Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
-        for (LightInstance &light : withMaps.lights) {
-            if (!light.autoShadows) continue;
-            auto map = renderSpotShadowMap(scene, light, settings, diagnostics);
-            light.shader =
-                makeMappedSpotLight(light.params, light.cameraFromLight, worldFromCamera, map);
-            light.autoShadows = false;
-            ++maps;
-        }
+        std::vector<LightStats> lightStats;
+        Scene prepared = prepareLights(scene, settings, diagnostics, lightStats);
         double mapSeconds = seconds(t0, Clock::now());
-        FrameResult r = renderFrame(withMaps, settings, diagnostics);
-        r.stats.shadowMaps = maps;
+        FrameResult r = renderFrame(prepared, settings, diagnostics);
+        for (size_t i = 0; i < lightStats.size(); ++i) {
+            r.stats.shadowMaps += lightStats[i].maps;
+            r.stats.lights[i].maps = lightStats[i].maps;
+            r.stats.lights[i].mapsReused = lightStats[i].mapsReused;
+            r.stats.lights[i].mapSeconds = lightStats[i].mapSeconds;
+        }
         r.stats.shadowMapSeconds = mapSeconds;
         r.stats.total += mapSeconds;
         return r;
@@ -303,6 +298,16 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     stats.sampleTests = tests;
     stats.sampleHits = hits;
     stats.memoryPeakBytes = peakResidentBytes();
+    for (const LightInstance &light : scene.lights) {
+        LightStats l;
+        l.name = light.name;
+        if (light.shader) {
+            LightCounters c = light.shader->counters();
+            l.lookups = c.lookups;
+            l.lookupSeconds = c.seconds;
+        }
+        stats.lights.push_back(l);
+    }
     if (settings.summary)
         std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
                      scene.frame, options.xres, options.yres, (unsigned long long)stats.grids,

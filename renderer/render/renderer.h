@@ -12,12 +12,16 @@
 
 namespace penumbra {
 
+class MapCache;
+
 struct RenderSettings {
     int threads = 0;  // 0: all cores
     uint64_t seed = 0;
     bool progress = false;       // a progress bar on stderr
     bool summary = true;         // one line per frame on stderr
     std::string outputOverride;  // -o: replaces the first display's name
+    // Depth maps kept across the frames of a sequence (owned by the caller), or none.
+    MapCache *mapCache = nullptr;
 };
 
 class Film;

@@ -42,7 +42,15 @@ std::string statsJson(const std::vector<FrameStats> &frames) {
             sep();
             o << "\"depth_of_field\": true";
         }
-        o << "}, \"memory_peak_bytes\": " << f.memoryPeakBytes << "}";
+        o << "}, \"lights\": [";
+        for (size_t l = 0; l < f.lights.size(); ++l) {
+            const LightStats &s = f.lights[l];
+            o << (l ? ", " : "") << "{\"name\": \"" << s.name << "\", \"maps\": " << s.maps
+              << ", \"maps_reused\": " << s.mapsReused << ", \"map_time_s\": " << s.mapSeconds
+              << ", \"lookups\": " << s.lookups << ", \"lookup_time_s\": " << s.lookupSeconds
+              << "}";
+        }
+        o << "], \"memory_peak_bytes\": " << f.memoryPeakBytes << "}";
     }
     o << "]}\n";
     return o.str();

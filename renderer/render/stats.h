@@ -7,6 +7,16 @@
 
 namespace penumbra {
 
+// One light's shadow work: the maps rendered for it (or reused from an earlier frame), the time
+// they took, and the map lookups made while shading.
+struct LightStats {
+    std::string name;
+    int maps = 0, mapsReused = 0;
+    double mapSeconds = 0;
+    uint64_t lookups = 0;
+    double lookupSeconds = 0;
+};
+
 struct FrameStats {
     int frame = 0;
     double parse = 0, dice = 0, shade = 0, hide = 0, filter = 0, output = 0, total = 0;
@@ -15,6 +25,7 @@ struct FrameStats {
     int motionPrimitives = 0;
     int shadowMaps = 0;  // automatic shadow maps rendered before the frame
     double shadowMapSeconds = 0;
+    std::vector<LightStats> lights;
     bool cameraMotion = false, depthOfField = false;
     uint64_t memoryPeakBytes = 0;
 };

@@ -38,7 +38,9 @@ struct Attributes {
     // Attribute "light": lights declared now get their shadow maps rendered before the frame.
     bool lightShadows = false;
     int shadowMapSize = 512;
-    float detailArea = -1;  // raster area of the Detail bound, -1 when none was given
+    int shadowMapCount = 16;  // area lights: "shadowmapcount" maps spread over the emitter
+    int areaLight = -1;       // the area light this primitive emits for (AreaLightSource)
+    float detailArea = -1;    // raster area of the Detail bound, -1 when none was given
     bool hasDetailRange = false;
     float detailRange[4] = {0, 0, 1e38f, 1e38f};
     std::string name;

@@ -1,4 +1,5 @@
 // Options, attributes and transforms of the RI context.
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -310,32 +311,50 @@ bool RiContext::handleAttributes(const Request &req) {
         std::string name = stringArg(req, &i);
         std::string handle = handleArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
+        bool area = n == "AreaLightSource" && inWorld_;
+        if (area && name != "arealight")
+            diagnostics_.warningOnce(
+                "arealight:" + name, req.where,
+                "area light \"" + name + "\" is not built in; using arealight's parameters");
+        if (n == "AreaLightSource" && !inWorld_)
+            diagnostics_.warningOnce("arealight-camera", req.where,
+                                     "AreaLightSource before WorldBegin has no geometry; it "
+                                     "gives no light");
         // Before WorldBegin a light lives in camera space; it joins the next world.
         std::shared_ptr<LightShader> shader;
         Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
-        if (n == "LightSource")
+        if (!area)
             shader = makeLightShader(name, p, currentCameraFromObject(),
                                      inWorld_ ? worldFromCamera : Mat4(1.0), req.where);
-        if (!shader)
+        if (!shader && n == "LightSource")
             diagnostics_.warningOnce("light:" + name, req.where,
-                                     (n == "AreaLightSource" ? "area light \"" : "light \"") +
-                                         name + "\" is not supported; it gives no light");
+                                     "light \"" + name + "\" is not supported; it gives no light");
         std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
         int index = int(lights.size());
         LightInstance light;
         light.shader = shader;
         light.name = name;
-        // Automatic maps: a spotlight with Attribute "light" "shadows" "on" (see renderer).
-        if (attributes_->lightShadows && n == "LightSource" &&
-            (name == "spotlight" || name == "shadowspot") && inWorld_) {
+        light.area = area;
+        light.params = p;
+        light.cameraFromLight = currentCameraFromObject();
+        light.mapSize = attributes_->shadowMapSize;
+        light.mapCount = attributes_->shadowMapCount;
+        light.where = req.where;
+        // Automatic maps (see renderer/render/automaps): Attribute "light" "shadows" "on".
+        static const char *mapped[] = {"spotlight",     "shadowspot", "distantlight",
+                                       "shadowdistant", "pointlight", "shadowpoint"};
+        bool mappable =
+            area || std::find(std::begin(mapped), std::end(mapped), name) != std::end(mapped);
+        if (attributes_->lightShadows && mappable && inWorld_) {
             light.autoShadows = true;
-            light.params = p;
-            light.cameraFromLight = currentCameraFromObject();
-            light.mapSize = attributes_->shadowMapSize;
-            light.where = req.where;
-        } else if (attributes_->lightShadows && n == "LightSource") {
+        } else if (attributes_->lightShadows && !inWorld_) {
+            diagnostics_.warningOnce("autoshadow-camera:" + name, req.where,
+                                     "automatic shadow maps need the light inside the world; \"" +
+                                         name + "\" stays unshadowed");
+        } else if (attributes_->lightShadows) {
             diagnostics_.warningOnce("autoshadow:" + name, req.where,
-                                     "automatic shadow maps are made for spotlights only; \"" +
+                                     "automatic shadow maps are made for spot, distant, point "
+                                     "and area lights only; \"" +
                                          name + "\" stays unshadowed");
         }
         lights.push_back(light);
@@ -343,6 +362,8 @@ bool RiContext::handleAttributes(const Request &req) {
         Attributes &a = mutableAttributes();
         if (int(a.lightsOn.size()) <= index) a.lightsOn.resize(index + 1, false);
         a.lightsOn[index] = true;
+        // What follows in this attribute block is the light's emitter.
+        if (area) a.areaLight = index;
         return true;
     }
     if (n == "Illuminate") {
@@ -443,6 +464,12 @@ bool RiContext::handleAttributes(const Request &req) {
                     throw RibError(req.where,
                                    "Attribute \"light\" \"shadowmapsize\" must lie in 8..8192");
                 mutableAttributes().shadowMapSize = int(size->floats[0]);
+            }
+            if (const Param *count = p.find("shadowmapcount"); count && !count->floats.empty()) {
+                if (count->floats[0] < 1 || count->floats[0] > 256)
+                    throw RibError(req.where,
+                                   "Attribute \"light\" \"shadowmapcount\" must lie in 1..256");
+                mutableAttributes().shadowMapCount = int(count->floats[0]);
             }
         } else if (name != "displacementbound" && name != "render" && name != "visibility" &&
                    name != "trace" && name != "cull" && name != "dice" && name != "shade") {

@@ -13,11 +13,14 @@ namespace penumbra {
 struct LightInstance {
     std::shared_ptr<LightShader> shader;  // nullptr for a light we could not build
     std::string name;
-    // Automatic shadows: the renderer renders the light's map and rebuilds its shader with it.
+    // Automatic shadows: the renderer renders the light's maps and rebuilds its shader with them.
     bool autoShadows = false;
+    // An area light: its emitter is the primitives whose attributes name it (areaLight).
+    bool area = false;
     ParamList params;
     Mat4 cameraFromLight{1.0};
     int mapSize = 512;
+    int mapCount = 16;  // area lights: maps rendered from points spread over the emitter
     SourceLocation where;
 };
 

@@ -1,0 +1,150 @@
+#include "shading/arealight.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "renderer/util/random.h"
+
+namespace penumbra {
+
+void Emitter::addGrid(int g, std::vector<Vec3> positions, bool flipNormal) {
+    Patch p;
+    p.g = g;
+    p.P = std::move(positions);
+    p.flip = flipNormal;
+    p.columnCdf.assign(g + 1, 0.0f);
+    p.cellCdf.assign(size_t(g) * (g + 1), 0.0f);
+    auto at = [&](int i, int j) { return p.P[size_t(j) * (g + 1) + i]; };
+    for (int i = 0; i < g; ++i) {
+        float *cdf = &p.cellCdf[size_t(i) * (g + 1)];
+        for (int j = 0; j < g; ++j) {
+            // A quad's area from its diagonals (exact for planar quads).
+            Vec3 d1 = at(i + 1, j + 1) - at(i, j), d2 = at(i, j + 1) - at(i + 1, j);
+            cdf[j + 1] = cdf[j] + 0.5f * glm::length(glm::cross(d1, d2));
+        }
+        p.columnCdf[i + 1] = p.columnCdf[i] + cdf[g];
+    }
+    p.area = p.columnCdf[g];
+    if (!(p.area > 0)) return;  // degenerate: emits nothing
+    area_ += p.area;
+    patches_.push_back(std::move(p));
+    patchCdf_.push_back(area_);
+}
+
+namespace {
+
+// The interval of a sorted table that holds x, and x's fraction across it.
+int invert(const float *cdf, int n, float x, float *fraction) {
+    int i = int(std::upper_bound(cdf + 1, cdf + n, x) - (cdf + 1));
+    i = std::clamp(i, 0, n - 1);
+    float w = cdf[i + 1] - cdf[i];
+    *fraction = w > 0 ? std::clamp((x - cdf[i]) / w, 0.0f, 1.0f) : 0.5f;
+    return i;
+}
+
+}  // namespace
+
+Emitter::Point Emitter::sample(Vec2 u) const {
+    float f;
+    int k = invert(patchCdf_.data(), int(patches_.size()), u.x * area_, &f);
+    const Patch &p = patches_[k];
+    float fx, fy;
+    int i = invert(p.columnCdf.data(), p.g, f * p.area, &fx);
+    const float *cdf = &p.cellCdf[size_t(i) * (p.g + 1)];
+    int j = invert(cdf, p.g, u.y * cdf[p.g], &fy);
+    auto at = [&](int a, int b) { return p.P[size_t(b) * (p.g + 1) + a]; };
+    Vec3 p00 = at(i, j), p10 = at(i + 1, j), p01 = at(i, j + 1), p11 = at(i + 1, j + 1);
+    Vec3 P = (1 - fy) * ((1 - fx) * p00 + fx * p10) + fy * ((1 - fx) * p01 + fx * p11);
+    Vec3 du = (1 - fy) * (p10 - p00) + fy * (p11 - p01),
+         dv = (1 - fx) * (p01 - p00) + fx * (p11 - p10);
+    Vec3 N = glm::cross(du, dv);
+    float l = glm::length(N);
+    N = l > 0 ? N / l : Vec3(0, 0, 1);
+    return {P, p.flip ? -N : N};
+}
+
+namespace {
+
+class AreaLight : public LightShader {
+  public:
+    AreaLight(Color color, int samples, Emitter emitter, bool twoSided, const Mat4 &worldFromCamera,
+              AreaShadowMaps shadows)
+        : color_(color),
+          nx_(std::max(1, int(std::lround(std::sqrt(float(std::max(samples, 1))))))),
+          emitter_(std::move(emitter)),
+          twoSided_(twoSided),
+          worldFromCamera_(worldFromCamera),
+          shadows_(std::move(shadows)) {}
+
+    int sampleCount() const override { return nx_ * nx_; }
+
+    void illuminate(int n, const Vec3 *P, Vec3 *L, Color *Cl,
+                    const TextureService &) const override {
+        int ns = sampleCount();
+        Color share = color_ / float(ns);
+        bool shadowed = !shadows_.maps.empty();
+        auto t0 = LookupCounter::Clock::now();
+        uint64_t lookups = 0;
+        std::vector<float> visible(shadows_.maps.size());
+        for (int i = 0; i < n; ++i) {
+            // Stratified samples of [0,1)^2, jittered from a hash of the point.
+            uint32_t bits[3];
+            std::memcpy(bits, &P[i], sizeof bits);
+            Rng rng(hashValues(bits[0], bits[1], bits[2], 0x41524541u));
+            if (shadowed) std::fill(visible.begin(), visible.end(), -1.0f);
+            Vec3 Pw = shadowed ? transformPoint(worldFromCamera_, P[i]) : Vec3(0.0f);
+            for (int k = 0; k < ns; ++k) {
+                Vec2 u((float(k % nx_) + rng.uniform()) / float(nx_),
+                       (float(k / nx_) + rng.uniform()) / float(nx_));
+                u = glm::min(u, Vec2(0.99999994f));
+                Emitter::Point e = emitter_.sample(u);
+                Vec3 toLight = e.P - P[i];
+                float d2 = glm::dot(toLight, toLight);
+                size_t s = size_t(k) * n + i;
+                L[s] = toLight;
+                float facing = -glm::dot(toLight, e.N);
+                if (!(d2 > 1e-20f) || (!twoSided_ && facing <= 0)) {
+                    Cl[s] = Color(0.0f);
+                    continue;
+                }
+                float v = 1;
+                if (shadowed) {
+                    // The sample's stratum of maps: its visibility, computed once per point.
+                    int m = std::min(int(u.x * shadows_.mx), shadows_.mx - 1) +
+                            shadows_.mx * std::min(int(u.y * shadows_.my), shadows_.my - 1);
+                    if (visible[m] < 0) {
+                        const ShadowMap *map = shadows_.maps[m].get();
+                        visible[m] =
+                            map ? 1 - map->areaOcclusion(Pw, shadows_.halfSize[m], shadows_.lookup)
+                                : 1.0f;
+                        ++lookups;
+                    }
+                    v = visible[m];
+                }
+                Cl[s] = share * (v / d2);
+            }
+        }
+        if (shadowed) counter_.add(lookups, t0, LookupCounter::Clock::now());
+    }
+
+    LightCounters counters() const override { return counter_.value(); }
+
+  private:
+    Color color_;
+    int nx_;
+    Emitter emitter_;
+    bool twoSided_;
+    Mat4 worldFromCamera_;
+    AreaShadowMaps shadows_;
+    LookupCounter counter_;
+};
+
+}  // namespace
+
+std::shared_ptr<LightShader> makeAreaLight(Color color, int samples, Emitter emitter, bool twoSided,
+                                           const Mat4 &worldFromCamera, AreaShadowMaps shadows) {
+    return std::make_shared<AreaLight>(color, samples, std::move(emitter), twoSided,
+                                       worldFromCamera, std::move(shadows));
+}
+
+}  // namespace penumbra
