@@ -35,6 +35,10 @@ class ShadowMap {
     // a straight edge casts a linear penumbra of exactly the geometric width.
     float areaOcclusion(const Vec3 &Pworld, Vec2 halfSize, const ShadowLookup &lookup) const;
     float depthAt(int x, int y) const { return depth_[size_t(y) * w_ + x]; }
+    // A map of a moving scene holds one sample per texel, each at its own time; lookups filter
+    // over a few texels at least, so that they average times instead of picking one.
+    void setTimeSampled(bool t) { timeSampled_ = t; }
+    bool timeSampled() const { return timeSampled_; }
     int width() const { return w_; }
     int height() const { return h_; }
 
@@ -44,6 +48,7 @@ class ShadowMap {
     Mat4 cameraFromWorld_, screenFromWorld_;
     double texelsPerTangentX_ = 0, texelsPerTangentY_ = 0;  // perspective maps
     float nearestDepth_ = 0;  // of anything in the map: bounds the blocker search
+    bool timeSampled_ = false;
     // Minimum-depth pyramid (level 1 halves level 0, the map itself): bounds the blocker search
     // near a point without visiting its texels.
     std::vector<std::vector<float>> minLevels_;

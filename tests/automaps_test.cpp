@@ -3,6 +3,7 @@
 
 #include "helpers.h"
 #include "renderer/render/automaps.h"
+#include "shading/texture.h"
 
 using namespace penumbra;
 
@@ -56,4 +57,131 @@ TEST_CASE("a spotlight with Attribute light shadows on casts a shadow; others ge
     CHECK(changed < total / 4);  // and no self-shadowing elsewhere
     // Two lights, one asking for shadows: one map.
     CHECK(test::renderRib(scene(true, true)).stats.shadowMaps == 1);
+}
+
+namespace {
+
+// The scene's lights built (maps rendered), for lookups at chosen points.
+Scene prepared(const std::string &rib, std::vector<LightStats> *stats = nullptr) {
+    Diagnostics quiet;
+    auto scenes = test::parseScenes(rib, &quiet);
+    REQUIRE(scenes.size() == 1);
+    RenderSettings settings;
+    settings.summary = false;
+    std::vector<LightStats> s;
+    return prepareLights(*scenes[0], settings, quiet, stats ? *stats : s);
+}
+
+float arriving(const LightShader &light, const Vec3 &P) {
+    Diagnostics quiet;
+    TextureService textures(quiet);
+    Vec3 L;
+    Color Cl;
+    light.illuminate(1, &P, &L, &Cl, textures);
+    return Cl.x;
+}
+
+std::string sphereAt(const Vec3 &c, float r) {
+    std::ostringstream o;
+    o << "AttributeBegin\nTranslate " << c.x << " " << c.y << " " << c.z << "\nSphere " << r << " "
+      << -r << " " << r << " 360\nAttributeEnd\n";
+    return o.str();
+}
+
+}  // namespace
+
+TEST_CASE("a point light with automatic shadows gets six faces that shadow in every direction") {
+    const Vec3 light(0, 2, 0);
+    const Vec3 dirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    std::string rib =
+        "Format 32 32 1\nWorldBegin\nAttribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" "
+        "[128]\nLightSource \"pointlight\" 1 \"from\" [0 2 0] \"intensity\" [1]\n";
+    for (const Vec3 &d : dirs) rib += sphereAt(light + 1.5f * d, 0.4f);
+    rib += "WorldEnd\n";
+    std::vector<LightStats> stats;
+    Scene s = prepared(rib, &stats);
+    CHECK(stats[0].maps == 6);
+    const LightShader &l = *s.lights[0].shader;
+    for (const Vec3 &d : dirs) {
+        CHECK(arriving(l, light + 3.0f * d) == 0);  // behind the sphere on that side
+        // Beside it, 40 degrees off: lit, and as bright as the light unshadowed.
+        Vec3 side = glm::normalize(d + 0.84f * Vec3(d.y, d.z, d.x));
+        CHECK(arriving(l, light + 3.0f * side) == Approx(1.0f / 9));
+    }
+}
+
+TEST_CASE("a distant light with automatic shadows gets an orthographic map over the scene") {
+    std::string rib =
+        "Format 32 32 1\nWorldBegin\nAttribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" "
+        "[256]\nLightSource \"distantlight\" 1 \"from\" [1 2 0.5] \"to\" [0 0 0]\n"
+        "Polygon \"P\" [-4 0 -4  4 0 -4  4 0 4  -4 0 4]\n" +
+        sphereAt(Vec3(0, 1, 0), 0.5f) + "WorldEnd\n";
+    Scene s = prepared(rib);
+    const LightShader &l = *s.lights[0].shader;
+    // The floor point behind the sphere's centre along the light: shadowed; a step aside: lit.
+    Vec3 toLight = glm::normalize(Vec3(1, 2, 0.5f));
+    Vec3 behind = Vec3(0, 1, 0) - toLight * (1 / toLight.y);
+    CHECK(arriving(l, behind) == 0);
+    CHECK(arriving(l, behind + Vec3(0, 0, 1.2f)) == 1);
+    CHECK(arriving(l, Vec3(-2, 0, -2)) == 1);  // the floor does not shadow itself
+}
+
+TEST_CASE("a moving blocker casts a motion-blurred shadow, not one position of it") {
+    // A bar 0.2 wide at height 1 sweeps x from 0 to 1 over the shutter, under light from above.
+    auto rib = [](const char *shutter) {
+        return std::string("Format 32 32 1\nShutter ") + shutter +
+               "\nWorldBegin\nAttribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" [512]\n"
+               "LightSource \"distantlight\" 1 \"from\" [0 1 0] \"to\" [0 0 0]\n"
+               "Polygon \"P\" [-2 0 -2  2 0 -2  2 0 2  -2 0 2]\n"
+               "AttributeBegin\nMotionBegin [0 1]\nTranslate 0 0 0\nTranslate 1 0 0\nMotionEnd\n"
+               "Polygon \"P\" [-0.1 1 -1  0.1 1 -1  0.1 1 1  -0.1 1 1]\nAttributeEnd\nWorldEnd\n";
+    };
+    Scene blurred = prepared(rib("0 1")), still = prepared(rib("0 0"));
+    const LightShader &l = *blurred.lights[0].shader;
+    // Each floor point under the sweep is covered for 0.2 of the shutter.
+    double sum = 0;
+    int n = 0, dark = 0;
+    for (int i = 0; i <= 200; ++i) {
+        Vec3 P(0.2f + 0.6f * i / 200.0f, 0, 0.01f * (i % 13) - 0.06f);
+        float e = arriving(l, P);
+        sum += e, ++n;
+        dark += e == 0;
+    }
+    CHECK(sum / n == Approx(0.8).margin(0.04));
+    CHECK(dark == 0);  // no point sees the bar all the time: no strobing
+    CHECK(arriving(l, Vec3(-0.3f, 0, 0)) == 1);
+    CHECK(arriving(l, Vec3(1.3f, 0, 0)) == 1);
+    // With the shutter closed the shadow is the bar at time 0, sharp.
+    const LightShader &s = *still.lights[0].shader;
+    CHECK(arriving(s, Vec3(0, 0, 0)) == 0);
+    CHECK(arriving(s, Vec3(0.5f, 0, 0)) == 1);
+}
+
+TEST_CASE("automatic maps are reused by the next frame when nothing they see moved") {
+    // A spotlight's map over a sphere; a second sphere far outside the cone moves between frames.
+    auto frame = [](float far, float y) {
+        return scene(true, false)
+            .replace(scene(true, false).find("WorldEnd"), 0,
+                     "Translate 0 -1 0\n" + sphereAt(Vec3(0, y, 0), 0.7f) +
+                         sphereAt(Vec3(far, 0, -40), 0.5f));
+    };
+    Diagnostics quiet;
+    RenderSettings settings;
+    settings.summary = false;
+    MapCache cache;
+    settings.mapCache = &cache;
+    auto render = [&](const std::string &rib) {
+        auto scenes = test::parseScenes(rib, &quiet);
+        FrameResult r = renderFrame(*scenes[0], settings, quiet);
+        cache.nextFrame();
+        return r;
+    };
+    FrameResult a = render(frame(30, 1)), b = render(frame(31, 1)), c = render(frame(31, 1.3f));
+    CHECK(a.stats.lights[0].maps == 1);
+    CHECK(b.stats.lights[0].maps == 0);  // only something the light cannot see moved
+    CHECK(b.stats.lights[0].mapsReused == 1);
+    CHECK(c.stats.lights[0].maps == 1);  // the sphere under the light moved
+    CHECK(test::channelSum(*a.film, 0) == test::channelSum(*b.film, 0));
+    // Per-light lookups: the shadowed light made them.
+    CHECK(a.stats.lights[0].lookups > 0);
 }

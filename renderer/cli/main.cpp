@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/render/automaps.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/ricontext.h"
 
@@ -115,6 +116,8 @@ int main(int argc, char **argv) {
     }
 
     std::vector<FrameStats> frames;
+    MapCache maps;  // automatic shadow maps, reused by the next frame when nothing they see moved
+    settings.mapCache = &maps;
     try {
         for (Job &job : jobs) {
             if (job.make) job.make();
@@ -124,6 +127,7 @@ int main(int argc, char **argv) {
                                                              std::to_string(job.scene->frame) +
                                                              " has no Display; nothing is written");
                 frames.push_back(renderFrame(*job.scene, settings, diagnostics).stats);
+                maps.nextFrame();
             }
         }
     } catch (const RibError &e) {

@@ -28,22 +28,24 @@ Mat4 lookAt(const Vec3 &from, const Vec3 &to) {
     return m;
 }
 
-std::shared_ptr<const ShadowMap> MapCache::find(uint64_t key) const {
+std::shared_ptr<const ShadowMap> MapCache::find(uint64_t key) {
     std::lock_guard lock(mutex_);
-    auto it = maps_.find(key);
-    if (it == maps_.end()) return nullptr;
-    ++hits_;
+    if (auto it = current_.find(key); it != current_.end()) return it->second;
+    auto it = previous_.find(key);
+    if (it == previous_.end()) return nullptr;
+    current_[key] = it->second;
     return it->second;
 }
 
 void MapCache::insert(uint64_t key, std::shared_ptr<const ShadowMap> map) {
     std::lock_guard lock(mutex_);
-    maps_[key] = std::move(map);
+    current_[key] = std::move(map);
 }
 
-int MapCache::hits() const {
+void MapCache::nextFrame() {
     std::lock_guard lock(mutex_);
-    return hits_;
+    previous_ = std::move(current_);
+    current_.clear();
 }
 
 namespace {
@@ -54,8 +56,10 @@ bool isEmitterOf(const Primitive &p, int areaLight) {
     return areaLight >= 0 && p.attributes->areaLight == areaLight;
 }
 
-// World-space points spread over a primitive at every motion key: enough to bound it.
-std::vector<Vec3> worldSamples(const Primitive &p, const Mat4 &worldFromCamera) {
+// World-space points spread over a primitive at every motion key (each through the camera of
+// its own time): enough to bound it.
+constexpr int samplesPerKey = 25;
+std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFromWorld) {
     constexpr int n = 5;
     Vec2 uv[n * n];
     for (int j = 0; j < n; ++j)
@@ -64,9 +68,21 @@ std::vector<Vec3> worldSamples(const Primitive &p, const Mat4 &worldFromCamera) 
     Vec3 P[n * n];
     for (int key = 0; key < int(p.times.size()); ++key) {
         p.positions(key, n * n, uv, P);
+        Mat4 worldFromCamera = glm::inverse(cameraFromWorld.at(p.times[key]));
         for (const Vec3 &q : P) out.push_back(transformPoint(worldFromCamera, q));
     }
     return out;
+}
+
+// Whether a primitive moves in the world (not only against a moving camera).
+bool movesInWorld(const Primitive &p, const TransformKeys &cameraFromWorld) {
+    if (!p.isMoving()) return false;
+    std::vector<Vec3> w = worldSamples(p, cameraFromWorld);
+    float extent = 0;
+    for (int i = 0; i < samplesPerKey; ++i) extent = std::max(extent, glm::length(w[i] - w[0]));
+    for (size_t i = samplesPerKey; i < w.size(); ++i)
+        if (glm::length(w[i] - w[i % samplesPerKey]) > 1e-5f * std::max(extent, 1.0f)) return true;
+    return false;
 }
 
 struct Box {
@@ -86,7 +102,7 @@ bool touchesView(const Box &b, const DepthView &v) {
 }
 
 // A key for the map: the view, and the quantised positions and opacity of what it can see.
-uint64_t viewKey(const Scene &scene, const DepthView &view, const Mat4 &worldFromCamera) {
+uint64_t viewKey(const Scene &scene, const DepthView &view) {
     auto bitsOf = [](float f) {
         uint32_t u;
         std::memcpy(&u, &f, sizeof u);
@@ -101,7 +117,7 @@ uint64_t viewKey(const Scene &scene, const DepthView &view, const Mat4 &worldFro
     h = hashValues(h, bitsOf(scene.options.shutterOpen), bitsOf(scene.options.shutterClose));
     for (const Primitive &p : scene.primitives) {
         if (isEmitterOf(p, view.excludeAreaLight)) continue;
-        std::vector<Vec3> pts = worldSamples(p, worldFromCamera);
+        std::vector<Vec3> pts = worldSamples(p, scene.options.cameraFromWorld);
         Box b;
         for (const Vec3 &q : pts) b.add(transformPoint(view.lightFromWorld, q));
         if (!touchesView(b, view)) continue;
@@ -125,11 +141,10 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
                                                 const RenderSettings &settings,
                                                 Diagnostics &diagnostics, bool *cached) {
     const Options &o = scene.options;
-    Mat4 worldFromCamera = glm::inverse(o.cameraFromWorld.matrices[0]);
     uint64_t key = 0;
     if (cached) *cached = false;
     if (settings.mapCache) {
-        key = viewKey(scene, view, worldFromCamera);
+        key = viewKey(scene, view);
         if (auto map = settings.mapCache->find(key)) {
             if (cached) *cached = true;
             return map;
@@ -153,20 +168,29 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     d.pixelSamplesX = d.pixelSamplesY = 1;
     d.shutterOpen = o.shutterOpen;
     d.shutterClose = o.shutterClose;
-    d.jitter = view.jitter || o.motionBlur();
+    // Time-sampled depth only when something moves: a still scene pays nothing for its shutter.
+    bool moving = o.motionBlur() && std::any_of(scene.primitives.begin(), scene.primitives.end(),
+                                                [&](const Primitive &p) {
+                                                    return movesInWorld(p, o.cameraFromWorld);
+                                                });
+    if (!moving) d.shutterOpen = d.shutterClose = 0;
+    d.jitter = view.jitter || moving;
     d.filter = {"box", 1, 1};
     d.depthFilter = view.depthFilter;
     d.cameraFromWorld = TransformKeys::fromKeys({0.0f}, {view.lightFromWorld});
     d.gridSize = o.gridSize;
     d.searchPaths = o.searchPaths;
-    // The same primitives seen from the light, shading nothing but their depth.
-    Mat4 lightFromCamera = view.lightFromWorld * worldFromCamera;
+    // The same primitives seen from the light, shading nothing but their depth; each motion
+    // key through the camera of its own time.
     std::map<const Attributes *, std::shared_ptr<const Attributes>> depthAttributes;
     auto null = makeSurfaceShader("null", ParamList{});
     for (const Primitive &p : scene.primitives) {
         if (isEmitterOf(p, view.excludeAreaLight)) continue;
         Primitive q = p;
-        for (Mat4 &m : q.cameraFromObject) m = lightFromCamera * m;
+        for (size_t k = 0; k < q.times.size(); ++k)
+            q.cameraFromObject[k] = view.lightFromWorld *
+                                    glm::inverse(o.cameraFromWorld.at(q.times[k])) *
+                                    q.cameraFromObject[k];
         auto &a = depthAttributes[p.attributes.get()];
         if (!a) {
             auto copy = std::make_shared<Attributes>(*p.attributes);
@@ -188,8 +212,9 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
             z[size_t(y) * d.xres + x] = std::isinf(v) ? 1e30f : v;
         }
     Camera cam = Camera::fromOptions(d);
-    auto map = std::make_shared<const ShadowMap>(d.xres, d.yres, std::move(z), view.lightFromWorld,
-                                                 cam.screenFromCamera() * view.lightFromWorld);
+    auto map = std::make_shared<ShadowMap>(d.xres, d.yres, std::move(z), view.lightFromWorld,
+                                           cam.screenFromCamera() * view.lightFromWorld);
+    map->setTimeSampled(moving);
     if (settings.mapCache) settings.mapCache->insert(key, map);
     return map;
 }
@@ -218,11 +243,11 @@ std::string baseName(const std::string &name) {
 }
 
 // Every primitive's world samples, for views that must cover the scene.
-Box sceneBox(const Scene &scene, const Mat4 &worldFromCamera, int excludeAreaLight) {
+Box sceneBox(const Scene &scene, int excludeAreaLight) {
     Box b;
     for (const Primitive &p : scene.primitives) {
         if (isEmitterOf(p, excludeAreaLight)) continue;
-        for (const Vec3 &q : worldSamples(p, worldFromCamera)) b.add(q);
+        for (const Vec3 &q : worldSamples(p, scene.options.cameraFromWorld)) b.add(q);
     }
     return b;
 }
@@ -254,7 +279,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         tally.count(cached);
     } else if (kind == "distant") {
         // An orthographic view along the light over the whole scene, its eye outside it.
-        Box b = sceneBox(scene, worldFromCamera, -1);
+        Box b = sceneBox(scene, -1);
         if (b.empty()) return maps;
         Vec3 centre = 0.5f * (b.lo + b.hi);
         float radius = std::max(0.5f * glm::length(b.hi - b.lo), 1e-3f);
@@ -312,7 +337,7 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
         shadows.mx = shadows.my = m;
         shadows.lookup.samples = int(light.params.getFloat("shadowsamples", 16));
         shadows.lookup.bias = light.params.getFloat("bias", shadows.lookup.bias);
-        Box all = sceneBox(scene, worldFromCamera, index);
+        Box all = sceneBox(scene, index);
         Vec3 centroid = all.empty() ? Vec3(0.0f) : 0.5f * (all.lo + all.hi);
         for (int b = 0; b < m; ++b)
             for (int a = 0; a < m; ++a) {
@@ -331,7 +356,7 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                 float tangent = 0.1f;
                 for (const Primitive &p : scene.primitives) {
                     if (isEmitterOf(p, index)) continue;
-                    for (const Vec3 &q : worldSamples(p, worldFromCamera)) {
+                    for (const Vec3 &q : worldSamples(p, scene.options.cameraFromWorld)) {
                         Vec3 l = transformPoint(view.lightFromWorld, q);
                         if (l.z > 1e-4f)
                             tangent = std::max({tangent, std::abs(l.x) / l.z, std::abs(l.y) / l.z});

@@ -32,17 +32,18 @@ struct DepthView {
 };
 
 // Depth maps kept across the frames of a sequence, keyed by the view and by what the view sees,
-// so a map is rendered again only when something it sees moved or changed.
+// so a map is rendered again only when something it sees moved or changed. Only the maps the
+// last frame used are kept, so a long sequence does not accumulate them.
 class MapCache {
   public:
-    std::shared_ptr<const ShadowMap> find(uint64_t key) const;
+    std::shared_ptr<const ShadowMap> find(uint64_t key);
     void insert(uint64_t key, std::shared_ptr<const ShadowMap> map);
-    int hits() const;
+    // Call between frames: maps the finished frame did not use are dropped.
+    void nextFrame();
 
   private:
-    mutable std::mutex mutex_;
-    std::map<uint64_t, std::shared_ptr<const ShadowMap>> maps_;
-    mutable int hits_ = 0;
+    std::mutex mutex_;
+    std::map<uint64_t, std::shared_ptr<const ShadowMap>> previous_, current_;
 };
 
 // Renders the depth map of a view by the same pipeline: one sample per pixel, the view's depth
