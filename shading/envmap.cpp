@@ -35,6 +35,14 @@ Vec3 latlongDirection(float s, float t) {
     return Vec3(-std::cos(theta) * std::sin(phi), std::sin(theta), std::cos(theta) * std::cos(phi));
 }
 
+namespace {
+
+bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
+                      const std::string &out, float fov, Diagnostics &diagnostics,
+                      const SourceLocation &where);
+
+}  // namespace
+
 bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out, float fov,
                              Diagnostics &diagnostics, const SourceLocation &where) {
     OIIO::ImageBuf images[6];
@@ -48,6 +56,26 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
         size = std::max(size, images[k].spec().width);
         channels = std::min(std::max(channels, images[k].nchannels()), 4);
     }
+    return latlongFromFaces(images, size, channels, out, fov, diagnostics, where);
+}
+
+bool makeCubeFaceEnvironment(const std::vector<std::vector<float>> &faces, int size,
+                             const std::string &out, float fov, Diagnostics &diagnostics,
+                             const SourceLocation &where) {
+    OIIO::ImageBuf images[6];
+    for (int k = 0; k < 6; ++k) {
+        images[k] = OIIO::ImageBuf(OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::FLOAT));
+        images[k].set_pixels(OIIO::ROI(0, size, 0, size, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+                             faces[k].data());
+    }
+    return latlongFromFaces(images, size, 3, out, fov, diagnostics, where);
+}
+
+namespace {
+
+bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
+                      const std::string &out, float fov, Diagnostics &diagnostics,
+                      const SourceLocation &where) {
     float tanHalf = std::tan(radians(fov) * 0.5f);
     Mat4 cam[6];
     for (int k = 0; k < 6; ++k) cam[k] = cubeFaceCameraFromWorld(k);
@@ -90,5 +118,7 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
             where, "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + OIIO::geterror());
     return ok;
 }
+
+}  // namespace
 
 }  // namespace penumbra

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
@@ -16,6 +17,11 @@ Mat4 cubeFaceCameraFromWorld(int face);
 // lat-long image and makes it a mipmapped environment texture. False (with a warning) on failure.
 bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out, float fov,
                              Diagnostics &diagnostics, const SourceLocation &where);
+
+// The same from faces in memory: six size x size RGB images, rows top first.
+bool makeCubeFaceEnvironment(const std::vector<std::vector<float>> &faces, int size,
+                             const std::string &out, float fov, Diagnostics &diagnostics,
+                             const SourceLocation &where);
 
 // World direction of lat-long texture coordinates (s, t), OIIO's y-up convention.
 Vec3 latlongDirection(float s, float t);

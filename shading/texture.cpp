@@ -7,8 +7,9 @@
 
 namespace penumbra {
 
-TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath)
-    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)) {
+TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath,
+                               const std::map<std::string, std::string> &files)
+    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)), paths_(files) {
     // A private system (not the shared one) so frames and tests never see each other's cache.
     system_ = OIIO::TextureSystem::create(false);
     system_->attribute("automip", 1);

@@ -22,7 +22,9 @@ namespace penumbra {
 
 class TextureService {
   public:
-    TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {});
+    // `files` binds names to files the renderer made (reflection maps), ahead of the search.
+    TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {},
+                   const std::map<std::string, std::string> &files = {});
     ~TextureService();
     TextureService(const TextureService &) = delete;
     TextureService &operator=(const TextureService &) = delete;

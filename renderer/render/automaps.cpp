@@ -154,6 +154,7 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     // open; no filter.
     Scene depth;
     depth.frame = scene.frame;
+    depth.makeReflectionMaps = false;
     Options &d = depth.options;
     d.xres = d.yres = view.size;
     d.projection = view.perspective ? ProjectionKind::Perspective : ProjectionKind::Orthographic;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <mutex>
 
@@ -15,6 +16,7 @@
 #include "renderer/film/output.h"
 #include "renderer/hider/hider.h"
 #include "renderer/render/automaps.h"
+#include "renderer/render/reflectionmaps.h"
 #include "renderer/render/shadegrid.h"
 #include "renderer/scene/camera.h"
 #include "shading/texture.h"
@@ -75,17 +77,51 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
     return layout;
 }
 
+void printSummary(const FrameStats &stats, const Options &options) {
+    std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
+                 stats.frame, options.xres, options.yres, (unsigned long long)stats.grids,
+                 (unsigned long long)stats.micropolygons, stats.total);
+}
+
 }  // namespace
 
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics) {
+    // Reflection maps first: their faces are frames of their own, lit like this one.
+    if (needsReflectionMaps(scene)) {
+        auto t0 = Clock::now();
+        MapCache frameMaps;  // the faces and the frame share their lights' maps
+        RenderSettings s = settings;
+        s.summary = false;  // said once, below, with the maps' time
+        if (!s.mapCache) s.mapCache = &frameMaps;
+        std::string dir = (std::filesystem::temp_directory_path() / "penumbra-XXXXXX").string();
+        if (!mkdtemp(dir.data())) throw std::runtime_error("cannot make a directory for maps");
+        int maps = 0;
+        FrameResult r;
+        try {
+            Scene withMaps = prepareReflections(scene, s, diagnostics, dir, &maps);
+            double mapSeconds = seconds(t0, Clock::now());
+            r = renderFrame(withMaps, s, diagnostics);
+            r.stats.reflectionMaps = maps;
+            r.stats.reflectionMapSeconds = mapSeconds;
+            r.stats.total += mapSeconds;
+        } catch (...) {
+            std::filesystem::remove_all(dir);
+            throw;
+        }
+        std::filesystem::remove_all(dir);
+        if (settings.summary) printSummary(r.stats, scene.options);
+        return r;
+    }
     // Lights that need the frame's geometry (automatic maps, area lights) are built first.
     if (needsPreparation(scene)) {
         auto t0 = Clock::now();
         std::vector<LightStats> lightStats;
         Scene prepared = prepareLights(scene, settings, diagnostics, lightStats);
         double mapSeconds = seconds(t0, Clock::now());
-        FrameResult r = renderFrame(prepared, settings, diagnostics);
+        RenderSettings inner = settings;
+        inner.summary = false;
+        FrameResult r = renderFrame(prepared, inner, diagnostics);
         for (size_t i = 0; i < lightStats.size(); ++i) {
             r.stats.shadowMaps += lightStats[i].maps;
             r.stats.lights[i].maps = lightStats[i].maps;
@@ -94,6 +130,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
         }
         r.stats.shadowMapSeconds = mapSeconds;
         r.stats.total += mapSeconds;
+        if (settings.summary) printSummary(r.stats, scene.options);
         return r;
     }
     auto start = Clock::now();
@@ -114,7 +151,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     std::vector<std::string> texturePath;
     if (auto it = options.searchPaths.find("texture"); it != options.searchPaths.end())
         texturePath = it->second;
-    TextureService textures(diagnostics, texturePath);
+    TextureService textures(diagnostics, texturePath, scene.textureFiles);
 
     bool motion = options.motionBlur();
     stats.cameraMotion = motion && options.cameraFromWorld.isMoving();
@@ -308,10 +345,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
         }
         stats.lights.push_back(l);
     }
-    if (settings.summary)
-        std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
-                     scene.frame, options.xres, options.yres, (unsigned long long)stats.grids,
-                     (unsigned long long)stats.micropolygons, stats.total);
+    if (settings.summary) printSummary(stats, options);
     return {stats, filmPtr};
 }
 

@@ -22,11 +22,13 @@ std::string statsJson(const std::vector<FrameStats> &frames) {
         o << (i ? ", " : "") << "{\"frame\": " << f.frame << ", \"time_s\": {\"parse\": " << f.parse
           << ", \"dice\": " << f.dice << ", \"shade\": " << f.shade << ", \"hide\": " << f.hide
           << ", \"filter\": " << f.filter << ", \"output\": " << f.output
-          << ", \"shadow_maps\": " << f.shadowMapSeconds << ", \"total\": " << f.total
+          << ", \"shadow_maps\": " << f.shadowMapSeconds
+          << ", \"reflection_maps\": " << f.reflectionMapSeconds << ", \"total\": " << f.total
           << "}, \"counts\": {\"primitives\": " << f.primitives << ", \"grids\": " << f.grids
           << ", \"micropolygons\": " << f.micropolygons << ", \"shaded_points\": " << f.shadedPoints
           << ", \"samples\": " << f.samples << ", \"sample_tests\": " << f.sampleTests
           << ", \"sample_hits\": " << f.sampleHits << ", \"shadow_maps\": " << f.shadowMaps
+          << ", \"reflection_maps\": " << f.reflectionMaps
           << ", \"sample_test_efficiency\": " << eff << "}, \"effects\": {";
         bool first = true;
         auto sep = [&] {

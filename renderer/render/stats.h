@@ -26,6 +26,8 @@ struct FrameStats {
     int shadowMaps = 0;  // automatic shadow maps rendered before the frame
     double shadowMapSeconds = 0;
     std::vector<LightStats> lights;
+    int reflectionMaps = 0;  // environment maps rendered before the frame
+    double reflectionMapSeconds = 0;
     bool cameraMotion = false, depthOfField = false;
     uint64_t memoryPeakBytes = 0;
 };

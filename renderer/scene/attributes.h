@@ -40,7 +40,13 @@ struct Attributes {
     int shadowMapSize = 512;
     int shadowMapCount = 16;  // area lights: "shadowmapcount" maps spread over the emitter
     int areaLight = -1;       // the area light this primitive emits for (AreaLightSource)
-    float detailArea = -1;    // raster area of the Detail bound, -1 when none was given
+    // Attribute "reflection" "map": an environment map of the scene rendered from this
+    // primitive's position (or "from", in world space) before the frame, under that name.
+    std::string reflectionMap;
+    int reflectionMapSize = 256;
+    bool hasReflectionFrom = false;
+    Vec3 reflectionFrom{0.0f};
+    float detailArea = -1;  // raster area of the Detail bound, -1 when none was given
     bool hasDetailRange = false;
     float detailRange[4] = {0, 0, 1e38f, 1e38f};
     std::string name;

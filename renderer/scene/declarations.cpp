@@ -115,7 +115,7 @@ Declarations::Declarations() {
     for (const char *c : {"specularcolor", "lightcolor", "color"}) d(c, "uniform color");
     for (const char *p : {"from", "to", "origin"}) d(p, "uniform point");
     for (const char *s : {"texturename", "shadowname", "envname", "mapname", "filter",
-                          "coordinatesystem", "name", "shadows", "sphere", "bucketsize"})
+                          "coordinatesystem", "name", "shadows", "sphere", "bucketsize", "map"})
         d(s, "uniform string");
     d("bucketsize", "uniform integer[2]");
     d("gridsize", "uniform integer");

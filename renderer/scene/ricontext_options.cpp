@@ -471,6 +471,20 @@ bool RiContext::handleAttributes(const Request &req) {
                                    "Attribute \"light\" \"shadowmapcount\" must lie in 1..256");
                 mutableAttributes().shadowMapCount = int(count->floats[0]);
             }
+        } else if (name == "reflection") {
+            Attributes &a = mutableAttributes();
+            a.reflectionMap = p.getString("map", a.reflectionMap);
+            if (const Param *size = p.find("mapsize"); size && !size->floats.empty()) {
+                if (size->floats[0] < 8 || size->floats[0] > 4096)
+                    throw RibError(req.where,
+                                   "Attribute \"reflection\" \"mapsize\" must lie in 8..4096");
+                a.reflectionMapSize = int(size->floats[0]);
+            }
+            if (const Param *from = p.find("from"); from && from->floats.size() >= 3) {
+                Vec3 f(from->floats[0], from->floats[1], from->floats[2]);
+                a.reflectionFrom = inWorld_ ? transformPoint(transform_.matrices[0], f) : f;
+                a.hasReflectionFrom = true;
+            }
         } else if (name != "displacementbound" && name != "render" && name != "visibility" &&
                    name != "trace" && name != "cull" && name != "dice" && name != "shade") {
             diagnostics_.warningOnce("attribute:" + name, req.where,

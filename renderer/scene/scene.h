@@ -1,7 +1,9 @@
 // One frame's scene, as the RIB context hands it to the renderer.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "renderer/scene/options.h"
@@ -30,6 +32,10 @@ struct Scene {
     double parseSeconds = 0;  // reading the RIB of this frame (since the previous WorldEnd)
     std::vector<LightInstance> lights;
     std::vector<Primitive> primitives;
+    // Environment maps the renderer made for this frame (Attribute "reflection"): name to file.
+    std::map<std::string, std::string> textureFiles;
+    // False for the frames the renderer makes maps with, so that they make none of their own.
+    bool makeReflectionMaps = true;
 };
 
 }  // namespace penumbra

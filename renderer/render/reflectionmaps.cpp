@@ -1,0 +1,139 @@
+#include "renderer/render/reflectionmaps.h"
+
+#include <algorithm>
+#include <map>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "renderer/film/film.h"
+#include "shading/envmap.h"
+
+namespace penumbra {
+
+Scene sceneFromCamera(const Scene &scene, const TransformKeys &cameraFromWorld) {
+    Scene out = scene;
+    const TransformKeys &old = scene.options.cameraFromWorld;
+    out.options.cameraFromWorld = cameraFromWorld;
+    // Each motion key through the cameras of its own time.
+    for (Primitive &p : out.primitives)
+        for (size_t k = 0; k < p.times.size(); ++k)
+            p.cameraFromObject[k] = cameraFromWorld.at(p.times[k]) *
+                                    glm::inverse(old.at(p.times[k])) * p.cameraFromObject[k];
+    Mat4 newFromOld = cameraFromWorld.matrices[0] * glm::inverse(old.matrices[0]);
+    Mat4 worldFromCamera = glm::inverse(cameraFromWorld.matrices[0]);
+    for (LightInstance &l : out.lights) {
+        l.cameraFromLight = newFromOld * l.cameraFromLight;
+        // Lights the renderer builds itself are rebuilt by it; the rest are rebuilt here.
+        if (l.shader && !l.area && !l.autoShadows)
+            l.shader =
+                makeLightShader(l.name, l.params, l.cameraFromLight, worldFromCamera, l.where);
+    }
+    return out;
+}
+
+namespace {
+
+// Where a reflector's map is rendered from: for a flat reflector, the camera's mirror image
+// across its plane, from where the map is exact for a mirror (a reflected ray at any point
+// continues the ray from the mirrored eye); otherwise the centre of its bound.
+Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members) {
+    Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
+    constexpr int n = 5;
+    Vec2 uv[n * n];
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) uv[j * n + i] = Vec2(i / float(n - 1), j / float(n - 1));
+    std::vector<Vec3> pts;
+    for (size_t m : members) {
+        Vec3 P[n * n];
+        scene.primitives[m].positions(0, n * n, uv, P);
+        for (const Vec3 &q : P) pts.push_back(transformPoint(worldFromCamera, q));
+    }
+    Vec3 lo(1e30f), hi(-1e30f);
+    for (const Vec3 &p : pts) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    Vec3 centre = 0.5f * (lo + hi);
+    // A plane through the samples: the largest cross product of spans from the first point.
+    Vec3 normal(0.0f);
+    for (size_t i = 1; i < pts.size(); ++i)
+        for (size_t j = i + 1; j < pts.size(); ++j) {
+            Vec3 c = glm::cross(pts[i] - pts[0], pts[j] - pts[0]);
+            if (glm::dot(c, c) > glm::dot(normal, normal)) normal = c;
+        }
+    float extent = glm::length(hi - lo);
+    if (!(glm::length(normal) > 0) || !(extent > 0)) return centre;
+    normal = glm::normalize(normal);
+    for (const Vec3 &p : pts)
+        if (std::abs(glm::dot(p - pts[0], normal)) > 1e-4f * extent) return centre;  // curved
+    Vec3 eye = transformPoint(worldFromCamera, Vec3(0.0f));
+    return eye - 2 * glm::dot(eye - pts[0], normal) * normal;
+}
+
+}  // namespace
+
+bool needsReflectionMaps(const Scene &scene) {
+    return scene.makeReflectionMaps &&
+           std::any_of(scene.primitives.begin(), scene.primitives.end(),
+                       [](const Primitive &p) { return !p.attributes->reflectionMap.empty(); });
+}
+
+Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
+                         Diagnostics &diagnostics, const std::string &directory, int *maps) {
+    Scene out = scene;
+    out.makeReflectionMaps = false;
+    *maps = 0;
+    // The reflectors of each map, and where they are.
+    std::map<std::string, std::vector<size_t>> reflectors;
+    for (size_t i = 0; i < scene.primitives.size(); ++i)
+        if (!scene.primitives[i].attributes->reflectionMap.empty())
+            reflectors[scene.primitives[i].attributes->reflectionMap].push_back(i);
+    for (const auto &[name, members] : reflectors) {
+        const Attributes &a = *scene.primitives[members[0]].attributes;
+        const SourceLocation &where = scene.primitives[members[0]].where;
+        Vec3 from = a.reflectionFrom;
+        if (!a.hasReflectionFrom) from = reflectorViewpoint(scene, members);
+        // The scene without its reflectors, as the six face cameras see it.
+        Scene world = scene;
+        world.makeReflectionMaps = false;
+        world.primitives.clear();
+        for (size_t i = 0; i < scene.primitives.size(); ++i)
+            if (scene.primitives[i].attributes->reflectionMap != name)
+                world.primitives.push_back(scene.primitives[i]);
+        int size = a.reflectionMapSize;
+        std::vector<std::vector<float>> faces(6);
+        for (int k = 0; k < 6; ++k) {
+            Mat4 faceFromWorld =
+                cubeFaceCameraFromWorld(k) * glm::translate(Mat4(1.0), -glm::dvec3(from));
+            Scene face = sceneFromCamera(world, TransformKeys::fromKeys({0.0f}, {faceFromWorld}));
+            Options &o = face.options;
+            o.xres = o.yres = size;
+            o.pixelAspect = 1;
+            o.frameAspect = 0;
+            o.screenWindowSet = false;
+            std::fill(std::begin(o.cropWindow), std::end(o.cropWindow), 0.0f);
+            o.cropWindow[1] = o.cropWindow[3] = 1;
+            o.projection = ProjectionKind::Perspective;
+            o.fov = 90;
+            o.fstop = 1e30f;  // a pinhole: reflections are focused where they are seen
+            o.displays.clear();
+            o.pixelSamplesX = std::min(o.pixelSamplesX, 4);
+            o.pixelSamplesY = std::min(o.pixelSamplesY, 4);
+            o.filter = {"box", 1, 1};
+            RenderSettings s = settings;
+            s.progress = s.summary = false;
+            s.outputOverride.clear();
+            FrameResult r = renderFrame(face, s, diagnostics);
+            faces[k].resize(size_t(size) * size * 3);
+            for (int y = 0; y < size; ++y)
+                for (int x = 0; x < size; ++x)
+                    for (int c = 0; c < 3; ++c)
+                        faces[k][(size_t(y) * size + x) * 3 + c] = r.film->pixel(x, y)[c];
+        }
+        std::string file = directory + "/" + std::to_string(*maps) + ".env.tx";
+        if (makeCubeFaceEnvironment(faces, size, file, 90, diagnostics, where)) {
+            out.textureFiles[name] = file;
+            ++*maps;
+        }
+    }
+    return out;
+}
+
+}  // namespace penumbra
