@@ -39,7 +39,7 @@ namespace {
 
 bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
                       const std::string &out, float fov, Diagnostics &diagnostics,
-                      const SourceLocation &where);
+                      const SourceLocation &where, DistanceMap *distance);
 
 }  // namespace
 
@@ -56,26 +56,35 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
         size = std::max(size, images[k].spec().width);
         channels = std::min(std::max(channels, images[k].nchannels()), 4);
     }
-    return latlongFromFaces(images, size, channels, out, fov, diagnostics, where);
+    return latlongFromFaces(images, size, channels, out, fov, diagnostics, where, nullptr);
 }
 
-bool makeCubeFaceEnvironment(const std::vector<std::vector<float>> &faces, int size,
+bool makeCubeFaceEnvironment(const std::vector<std::vector<float>> &faces, int size, int channels,
                              const std::string &out, float fov, Diagnostics &diagnostics,
-                             const SourceLocation &where) {
+                             const SourceLocation &where, DistanceMap *distance) {
     OIIO::ImageBuf images[6];
     for (int k = 0; k < 6; ++k) {
-        images[k] = OIIO::ImageBuf(OIIO::ImageSpec(size, size, 3, OIIO::TypeDesc::FLOAT));
-        images[k].set_pixels(OIIO::ROI(0, size, 0, size, 0, 1, 0, 3), OIIO::TypeDesc::FLOAT,
+        images[k] = OIIO::ImageBuf(OIIO::ImageSpec(size, size, channels, OIIO::TypeDesc::FLOAT));
+        images[k].set_pixels(OIIO::ROI(0, size, 0, size, 0, 1, 0, channels), OIIO::TypeDesc::FLOAT,
                              faces[k].data());
     }
-    return latlongFromFaces(images, size, 3, out, fov, diagnostics, where);
+    return latlongFromFaces(images, size, channels, out, fov, diagnostics, where, distance);
+}
+
+float DistanceMap::at(const Vec3 &d) const {
+    // OIIO's lat-long convention, as latlongDirection inverts it.
+    float s = std::atan2(-d.x, d.z) / (2 * Pi) + 0.5f;
+    float t = 0.5f - std::atan2(d.y, std::hypot(d.x, d.z)) / Pi;
+    int x = std::clamp(int(s * width), 0, width - 1),
+        y = std::clamp(int(t * height), 0, height - 1);
+    return distance[size_t(y) * width + x];
 }
 
 namespace {
 
 bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
                       const std::string &out, float fov, Diagnostics &diagnostics,
-                      const SourceLocation &where) {
+                      const SourceLocation &where, DistanceMap *distance) {
     float tanHalf = std::tan(radians(fov) * 0.5f);
     Mat4 cam[6];
     for (int k = 0; k < 6; ++k) cam[k] = cubeFaceCameraFromWorld(k);
@@ -101,6 +110,18 @@ bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
             face.interppixel(sx, sy, pixel.data(), OIIO::ImageBuf::WrapClamp);
             latlong.setpixel(x, y, pixel.data(), channels);
         }
+    if (distance) {
+        // The fourth channel leaves the image for the distance map.
+        distance->width = W, distance->height = H;
+        distance->distance.resize(size_t(W) * H);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                float px[4];
+                latlong.getpixel(x, y, px, 4);
+                distance->distance[size_t(y) * W + x] = px[3];
+            }
+        latlong = OIIO::ImageBufAlgo::channels(latlong, 3, {0, 1, 2});
+    }
     std::string tmp = out + ".latlong.tif";
     if (!latlong.write(tmp)) {
         diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot write \"" + tmp + "\"");

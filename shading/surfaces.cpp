@@ -176,15 +176,66 @@ inline Vec3 lobeReflection(const View &view, const Vec3 &H) {
     return R;
 }
 
-// An environment lookup of a camera-space direction, filtered over an angle `width` (radians).
-inline Color environmentLookup(const TextureService &textures, const std::string &name,
-                               const ShadingBatch &b, const Vec3 &dir, float width) {
-    Vec3 w = glm::normalize(transformVector(b.worldFromCamera, dir)), u, v;
+// An environment lookup of a unit world direction, filtered over an angle `width` (radians).
+inline Color environmentLookupWorld(const TextureService &textures, const std::string &name,
+                                    const Vec3 &w, float width) {
+    Vec3 u, v;
     frameAround(w, &u, &v);
     float env[3] = {0, 0, 0};
     textures.environment(name, w, u * width, v * width, 3, env);
     return Color(env[0], env[1], env[2]);
 }
+
+// The same for a camera-space direction.
+inline Color environmentLookup(const TextureService &textures, const std::string &name,
+                               const ShadingBatch &b, const Vec3 &dir, float width) {
+    return environmentLookupWorld(textures, name,
+                                  glm::normalize(transformVector(b.worldFromCamera, dir)), width);
+}
+
+// Reflections through a parallax map (a flat reflector's map from the mirrored eye, with the
+// distance to what it saw): the ray from P along R is marched through the distances to the
+// first point at or behind what the map saw, and the lookup is aimed from the map's eye at that
+// point, blurred by the lobe's share times the distance from P. So a reflection is sharp where
+// the reflected object touches the reflector and blurs with its height above it (figure 7).
+struct ParallaxReflection {
+    const DistanceMap &map;
+    Vec3 e;  // P from the map's eye
+    float scale;
+    ParallaxReflection(const MadeEnvironment &m, const Vec3 &Pworld)
+        : map(*m.distance), e(Pworld - m.from), scale(glm::length(e)) {}
+    // The distance along R to what the ray meets, or a negative value when it meets nothing.
+    float hit(const Vec3 &R) const {
+        constexpr int steps = 16;
+        float reach = 4 * scale, prev = 0;
+        for (int i = 1; i <= steps; ++i) {
+            // Finer steps near P, where contact shadows and contact reflections are.
+            float f = float(i) / steps, t = reach * f * f;
+            Vec3 x = e + t * R;
+            float over = glm::length(x) - map.at(x);
+            if (over >= 0 && over <= 2 * (t - prev) + 1e-3f * scale) {
+                float lo = prev, hi = t;
+                for (int k = 0; k < 5; ++k) {
+                    float mid = 0.5f * (lo + hi);
+                    Vec3 y = e + mid * R;
+                    (glm::length(y) >= map.at(y) ? hi : lo) = mid;
+                }
+                return hi;
+            }
+            prev = t;
+        }
+        return -1;
+    }
+    Color lookup(const TextureService &textures, const std::string &name, const Vec3 &R,
+                 float width) const {
+        float t = hit(R);
+        if (t < 0) return environmentLookupWorld(textures, name, R, width);  // the distance
+        Vec3 aim = e + t * R;
+        float l = glm::length(aim);
+        if (!(l > 0)) return Color(0.0f);
+        return environmentLookupWorld(textures, name, aim / l, width * t / l);
+    }
+};
 
 // Gloss (the paper's 2.1): reflection directions sampled over the same lobe that makes the
 // highlight, each environment lookup filtered to its share of the lobe; their plain average is
@@ -206,15 +257,26 @@ class GlossySurface : public SurfaceShader {
         int k = std::max(1, int(std::lround(std::sqrt(float(samples_)))));
         // Each sample covers about 1/k of the lobe's width in each direction.
         float share = 2 * lobeHalfWidth(n) / k;
+        const MadeEnvironment *parallax =
+            envname_.empty() ? nullptr : textures.parallaxMap(envname_);
         for (int i = 0; i < b.size; ++i) {
             View view(b, i);
             Color c = b.Cs[i] * (Ka_ * illum.ambient(i) + Kd_ * illum.diffuse(i, view.Nf)) +
                       Ks_ * illum.specular(i, view.Nf, view.V, roughness_);
             if (!envname_.empty() && Kr_ != 0) {
                 Color sum(0.0f);
-                forLobeHalfVectors(b.P[i], view.Nf, n, k, 17, [&](const Vec3 &H) {
-                    sum += environmentLookup(textures, envname_, b, lobeReflection(view, H), share);
-                });
+                if (parallax) {
+                    ParallaxReflection r(*parallax, transformPoint(b.worldFromCamera, b.P[i]));
+                    forLobeHalfVectors(b.P[i], view.Nf, n, k, 17, [&](const Vec3 &H) {
+                        Vec3 R = transformVector(b.worldFromCamera, lobeReflection(view, H));
+                        sum += r.lookup(textures, envname_, glm::normalize(R), share);
+                    });
+                } else {
+                    forLobeHalfVectors(b.P[i], view.Nf, n, k, 17, [&](const Vec3 &H) {
+                        sum += environmentLookup(textures, envname_, b, lobeReflection(view, H),
+                                                 share);
+                    });
+                }
                 c += Kr_ * sum / float(k * k);
             }
             b.Oi[i] = b.Os[i];

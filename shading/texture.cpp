@@ -8,8 +8,9 @@
 namespace penumbra {
 
 TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath,
-                               const std::map<std::string, std::string> &files)
-    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)), paths_(files) {
+                               const std::map<std::string, MadeEnvironment> &made)
+    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)), made_(made) {
+    for (const auto &[name, m] : made_) paths_[name] = m.file;
     // A private system (not the shared one) so frames and tests never see each other's cache.
     system_ = OIIO::TextureSystem::create(false);
     system_->attribute("automip", 1);
@@ -30,6 +31,11 @@ std::string TextureService::resolve(const std::string &name) const {
         if (fs::exists(p, ec)) found = p.string();
     }
     return paths_[name] = found;
+}
+
+const MadeEnvironment *TextureService::parallaxMap(const std::string &name) const {
+    auto it = made_.find(name);
+    return it != made_.end() && it->second.distance ? &it->second : nullptr;
 }
 
 std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &name,

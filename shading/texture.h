@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "shading/envmap.h"
 #include "shading/shadowmap.h"
 
 #include "renderer/util/diagnostics.h"
@@ -24,7 +25,7 @@ class TextureService {
   public:
     // `files` binds names to files the renderer made (reflection maps), ahead of the search.
     TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {},
-                   const std::map<std::string, std::string> &files = {});
+                   const std::map<std::string, MadeEnvironment> &made = {});
     ~TextureService();
     TextureService(const TextureService &) = delete;
     TextureService &operator=(const TextureService &) = delete;
@@ -36,6 +37,8 @@ class TextureService {
     bool environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx, const Vec3 &dRdy,
                      int nchannels, float *out) const;
     std::string resolve(const std::string &name) const;
+    // The map the renderer made under this name, when it is a parallax map; else nullptr.
+    const MadeEnvironment *parallaxMap(const std::string &name) const;
     // A shadow map by name, read once; nullptr (after one warning) when the file is missing.
     // A file that is not a shadow map is an error at `where` (the light that asked for it).
     std::shared_ptr<const ShadowMap> shadowMap(const std::string &name,
@@ -48,6 +51,7 @@ class TextureService {
     mutable std::mutex pathMutex_, shadowMutex_;
     mutable std::map<std::string, std::string> paths_;
     mutable std::map<std::string, std::shared_ptr<const ShadowMap>> shadowMaps_;
+    std::map<std::string, MadeEnvironment> made_;
 };
 
 }  // namespace penumbra

@@ -65,3 +65,44 @@ TEST_CASE("sceneFromCamera re-expresses primitives and lights in the new camera"
     t.lights[0].shader->illuminate(1, &P, &L, &Cl, textures);
     CHECK(glm::length(L - Vec3(0, 2, 0)) < 1e-5f);
 }
+
+namespace {
+
+// A white card standing on a glossy floor, seen level from (0, 1, -5) at 128 x 128.
+std::string cardScene(const std::string &extra) {
+    return "Format 128 128 1\nPixelSamples 3 3\nProjection \"perspective\" \"fov\" 60\n"
+           "Translate 0 -1 5\nWorldBegin\nAttributeBegin\n"
+           "Attribute \"reflection\" \"map\" [\"floor.env\"] \"mapsize\" [256]" +
+           extra +
+           "\nSurface \"glossy\" \"Ka\" [0] \"Kd\" [0] \"Ks\" [0] \"Kr\" [1] \"roughness\" [0.05] "
+           "\"samples\" [36] \"envname\" [\"floor.env\"]\n"
+           "Polygon \"P\" [-6 0 -6  6 0 -6  6 0 6  -6 0 6]\nAttributeEnd\n"
+           "Surface \"constant\"\nPolygon \"P\" [-0.5 0 0  0.5 0 0  0.5 1 0  -0.5 1 0]\nWorldEnd\n";
+}
+
+// The width in pixels over which row y of the card's reflection falls from 75% to 25% of the
+// brightness at the card's middle, across its right edge.
+float edgeWidth(const Film &film, int y) {
+    float peak = film.pixel(64, y)[0];
+    int a = 64, b = 64;
+    while (a < 127 && film.pixel(a, y)[0] > 0.75f * peak) ++a;
+    while (b < 127 && film.pixel(b, y)[0] > 0.25f * peak) ++b;
+    return float(b - a);
+}
+
+}  // namespace
+
+TEST_CASE("a glossy floor's reflection is sharp where the card touches it and blurs above") {
+    // Rows of the reflection of heights 0.05 and 0.9 on the card: atan((1 + h) / 5) below level.
+    auto row = [](float h) { return int(64 + 64 * ((1 + h) / 5) / std::tan(radians(30))); };
+    FrameResult parallax = test::renderRib(cardScene(""));
+    float nearEdge = edgeWidth(*parallax.film, row(0.05f)),
+          farEdge = edgeWidth(*parallax.film, row(0.9f));
+    CHECK(nearEdge <= 2);
+    CHECK(farEdge >= 3 * std::max(nearEdge, 1.0f));
+    // A map from a point of the user's choosing has no parallax: the blur is the same angle
+    // everywhere, so the contact is as blurred as the top.
+    FrameResult plain = test::renderRib(cardScene(" \"from\" [0 -1 -5]"));
+    float plainNear = edgeWidth(*plain.film, row(0.05f));
+    CHECK(plainNear >= 3 * std::max(nearEdge, 1.0f));
+}

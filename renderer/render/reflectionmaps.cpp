@@ -36,7 +36,8 @@ namespace {
 // Where a reflector's map is rendered from: for a flat reflector, the camera's mirror image
 // across its plane, from where the map is exact for a mirror (a reflected ray at any point
 // continues the ray from the mirrored eye); otherwise the centre of its bound.
-Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members) {
+Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members, bool *planar) {
+    *planar = false;
     Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
     constexpr int n = 5;
     Vec2 uv[n * n];
@@ -64,6 +65,7 @@ Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members) 
     for (const Vec3 &p : pts)
         if (std::abs(glm::dot(p - pts[0], normal)) > 1e-4f * extent) return centre;  // curved
     Vec3 eye = transformPoint(worldFromCamera, Vec3(0.0f));
+    *planar = true;
     return eye - 2 * glm::dot(eye - pts[0], normal) * normal;
 }
 
@@ -89,7 +91,10 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
         const Attributes &a = *scene.primitives[members[0]].attributes;
         const SourceLocation &where = scene.primitives[members[0]].where;
         Vec3 from = a.reflectionFrom;
-        if (!a.hasReflectionFrom) from = reflectorViewpoint(scene, members);
+        bool planar = false;
+        if (!a.hasReflectionFrom) from = reflectorViewpoint(scene, members, &planar);
+        // A mirror-eye map keeps the distance to what it sees, for lookups with parallax.
+        int channels = planar ? 4 : 3;
         // The scene without its reflectors, as the six face cameras see it.
         Scene world = scene;
         world.makeReflectionMaps = false;
@@ -121,15 +126,25 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
             s.progress = s.summary = false;
             s.outputOverride.clear();
             FrameResult r = renderFrame(face, s, diagnostics);
-            faces[k].resize(size_t(size) * size * 3);
+            faces[k].resize(size_t(size) * size * channels);
             for (int y = 0; y < size; ++y)
-                for (int x = 0; x < size; ++x)
-                    for (int c = 0; c < 3; ++c)
-                        faces[k][(size_t(y) * size + x) * 3 + c] = r.film->pixel(x, y)[c];
+                for (int x = 0; x < size; ++x) {
+                    const float *px = r.film->pixel(x, y);
+                    float *out = &faces[k][(size_t(y) * size + x) * channels];
+                    for (int c = 0; c < 3; ++c) out[c] = px[c];
+                    if (channels == 4) {
+                        // Depth along the face's axis to distance along the pixel's ray.
+                        float tx = 2 * (x + 0.5f) / size - 1, ty = 2 * (y + 0.5f) / size - 1;
+                        float z = px[4];
+                        out[3] = std::isfinite(z) ? z * std::sqrt(1 + tx * tx + ty * ty) : 1e6f;
+                    }
+                }
         }
         std::string file = directory + "/" + std::to_string(*maps) + ".env.tx";
-        if (makeCubeFaceEnvironment(faces, size, file, 90, diagnostics, where)) {
-            out.textureFiles[name] = file;
+        auto distance = planar ? std::make_shared<DistanceMap>() : nullptr;
+        if (makeCubeFaceEnvironment(faces, size, channels, file, 90, diagnostics, where,
+                                    distance.get())) {
+            out.textureFiles[name] = MadeEnvironment{file, from, distance};
             ++*maps;
         }
     }

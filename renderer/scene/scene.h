@@ -8,6 +8,7 @@
 
 #include "renderer/scene/options.h"
 #include "renderer/scene/primitive.h"
+#include "shading/envmap.h"
 #include "shading/light.h"
 
 namespace penumbra {
@@ -33,7 +34,7 @@ struct Scene {
     std::vector<LightInstance> lights;
     std::vector<Primitive> primitives;
     // Environment maps the renderer made for this frame (Attribute "reflection"): name to file.
-    std::map<std::string, std::string> textureFiles;
+    std::map<std::string, MadeEnvironment> textureFiles;
     // False for the frames the renderer makes maps with, so that they make none of their own.
     bool makeReflectionMaps = true;
 };
