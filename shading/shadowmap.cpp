@@ -145,7 +145,7 @@ float ShadowMap::areaOcclusion(const Vec3 &P, Vec2 halfSize, const ShadowLookup 
     if (blockers == 0) return 0;
     // The penumbra of a blocker at the mean inverse depth, as a PCF box.
     double r = inverseDepthSum / blockers - 1 / zp;
-    double least = 0.5 * std::max(lk.width, timeSampled_ ? 3.0f : 1.0f);
+    double least = 0.5 * std::max(lk.width, timeSampled_ ? 4.0f : 1.0f);
     double wx = std::max(kx * r, least), wy = std::max(ky * r, least);
     int occluded = 0;
     for (int j = 0; j < n; ++j)
@@ -164,7 +164,7 @@ float ShadowMap::occlusion(const Vec3 &P, const ShadowLookup &lk) const {
     if (pc.z <= 0 || ps.w <= 0) return 0;  // behind the light: not in its map
     double sx = (ps.x / ps.w + 1) * 0.5 * w_, sy = (1 - ps.y / ps.w) * 0.5 * h_;
     float z = float(pc.z) - lk.bias;
-    float half = 0.5f * std::max(lk.width, timeSampled_ ? 3.0f : 1.0f) +
+    float half = 0.5f * std::max(lk.width, timeSampled_ ? 4.0f : 1.0f) +
                  0.5f * lk.blur * float(std::max(w_, h_));
     int n = tapsPerSide(lk.samples);
     Rng rng = tapRng(P, 0);

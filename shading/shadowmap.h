@@ -35,8 +35,8 @@ class ShadowMap {
     // a straight edge casts a linear penumbra of exactly the geometric width.
     float areaOcclusion(const Vec3 &Pworld, Vec2 halfSize, const ShadowLookup &lookup) const;
     float depthAt(int x, int y) const { return depth_[size_t(y) * w_ + x]; }
-    // A map of a moving scene holds one sample per texel, each at its own time; lookups filter
-    // over a few texels at least, so that they average times instead of picking one.
+    // A map of a moving scene holds one sample per texel, each at its own time (a 4 x 4 tile of
+    // texels covers the shutter); lookups filter over 4 texels at least, to average the times.
     void setTimeSampled(bool t) { timeSampled_ = t; }
     bool timeSampled() const { return timeSampled_; }
     int width() const { return w_; }

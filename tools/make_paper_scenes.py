@@ -164,14 +164,151 @@ Translate 0 -0.2 6
 Rotate -30 1 0 0
 WorldBegin
   LightSource "ambientlight" 1 "intensity" 0.12
+  # Automatic maps rendered over the shutter: the moving balls' shadows blur with them.
+  Attribute "light" "shadows" ["on"] "shadowmapsize" [1024]
   LightSource "distantlight" 2 "from" [-2 5 -3] "to" [0 0 0] "intensity" 0.8
   LightSource "pointlight" 3 "from" [2 3 -1] "intensity" 6
   AttributeBegin
+    # The table reflects the balls through a map made from the camera's mirror image.
+    Attribute "reflection" "map" ["table.env"] "mapsize" [384]
     Color [0.15 0.45 0.25]
-    Surface "matte"
+    Surface "glossy" "Kd" 0.8 "Ks" 0.1 "Kr" 0.3 "roughness" 0.02 "samples" 9 "envname" "table.env"
     Polygon "P" [-4 0 -3  4 0 -3  4 0 4  -4 0 4]
   AttributeEnd
 %s
+WorldEnd
+""" % "\n".join(out)
+
+
+def paper_clip(r=0.06):
+    """A Gem clip in its own xy plane (wire centre at z = 0): legs and half-torus bends."""
+    out = []
+
+    def leg(x0, x1, y):
+        out.append("    AttributeBegin\n      Translate %g %g 0\n      Rotate 90 0 1 0\n"
+                   "      Cylinder %g %g %g 360\n    AttributeEnd" % ((x0 + x1) / 2, y, r,
+                                                                     -abs(x1 - x0) / 2,
+                                                                     abs(x1 - x0) / 2))
+
+    def bend(cx, cy, R, right):
+        out.append("    AttributeBegin\n      Translate %g %g 0\n      Rotate %d 0 0 1\n"
+                   "      Torus %g %g 0 360 180\n    AttributeEnd" % (cx, cy, -90 if right else 90,
+                                                                   R, r))
+
+    leg(0.0, 4.0, 0.0)      # outer leg
+    bend(4.0, 0.5, 0.5, True)
+    leg(0.6, 4.0, 1.0)      # top leg
+    bend(0.6, 0.6, 0.4, False)
+    leg(0.6, 3.3, 0.2)      # inner leg
+    bend(3.3, 0.5, 0.3, True)
+    leg(1.2, 3.3, 0.8)      # inner top leg, to the wire's end
+    return "\n".join(out)
+
+
+def fig7():
+    # The clip lies on the table with its far end raised on a small block, so that its shadows
+    # widen and its reflection blurs with height; two area lights of different sizes.
+    return header("fig7_paper_clip", 480, 360, 5) + """Projection "perspective" "fov" 24
+Translate -0.1 -0.1 7.5
+Rotate -38 1 0 0
+Rotate 15 0 1 0
+WorldBegin
+  LightSource "ambientlight" 1 "intensity" 0.3
+  AttributeBegin
+    Attribute "light" "shadows" ["on"] "shadowmapsize" [512] "shadowmapcount" [16]
+    AreaLightSource "arealight" 2 "intensity" 24 "samples" 16
+    Translate -1.5 4 -1.5
+    Polygon "P" [-0.6 0 -0.6  0.6 0 -0.6  0.6 0 0.6  -0.6 0 0.6]
+  AttributeEnd
+  AttributeBegin
+    Attribute "light" "shadows" ["on"] "shadowmapsize" [512] "shadowmapcount" [9]
+    AreaLightSource "arealight" 3 "intensity" 12 "lightcolor" [1 0.92 0.8] "samples" 16
+    Translate 2.5 3 0.5
+    Polygon "P" [-0.3 0 -0.3  0.3 0 -0.3  0.3 0 0.3  -0.3 0 0.3]
+  AttributeEnd
+  Illuminate 2 1
+  Illuminate 3 1
+  AttributeBegin
+    Attribute "reflection" "map" ["table.env"] "mapsize" [384]
+    Color [0.45 0.3 0.2]
+    Surface "glossy" "Ka" 0.2 "Kd" 0.3 "Ks" 0.15 "Kr" 0.9 "roughness" 0.03 "samples" 16 "envname" "table.env"
+    Polygon "P" [-6 0 -6  6 0 -6  6 0 6  -6 0 6]
+  AttributeEnd
+  AttributeBegin
+    Color [0.55 0.5 0.45]
+    Surface "matte"
+    Translate 1.35 0.117 %(blockz)g
+    Scale 0.3 0.233 0.6
+    Polygon "P" [-1 1 -1  1 1 -1  1 1 1  -1 1 1]
+    Polygon "P" [-1 -0.5 -1  1 -0.5 -1  1 1 -1  -1 1 -1]
+    Polygon "P" [-1 -0.5 1  1 -0.5 1  1 1 1  -1 1 1]
+    Polygon "P" [-1 -0.5 -1  -1 -0.5 1  -1 1 1  -1 1 -1]
+    Polygon "P" [1 -0.5 -1  1 -0.5 1  1 1 1  1 1 -1]
+  AttributeEnd
+  AttributeBegin
+    Color [0.85 0.86 0.9]
+    Surface "plastic" "Ka" 1 "Ks" 0.8 "Kd" 0.3 "roughness" 0.08
+    Translate -1.3 0.06 -0.25
+    Rotate 8.6 0 0 1
+    Scale 0.62 0.62 0.62
+    Rotate 90 1 0 0
+    Translate 0 0 -0.06
+%(clip)s
+  AttributeEnd
+WorldEnd
+""" % {"clip": paper_clip(), "blockz": -0.25 + 0.31}
+
+
+def fig8():
+    # "1984": five billiard balls under a lamp. The 9 ball changes direction in mid-frame, the
+    # 8 ball moves only in the middle of the frame, the 4 ball starts near the end.
+    r = 0.3
+    balls = [
+        ("cue", (0.95, 0.95, 0.9), [0, 1], [(-1.9, -0.2), (-1.0, -0.05)]),
+        ("9", (0.95, 0.75, 0.1), [0, 0.5, 1], [(-0.6, 0.6), (0.1, 0.2), (0.6, 0.75)]),
+        ("8", (0.05, 0.05, 0.06), [0, 0.35, 0.65, 1], [(0.5, -0.5), (0.5, -0.5), (1.2, -0.9),
+                                                       (1.2, -0.9)]),
+        ("4", (0.45, 0.12, 0.6), [0, 0.8, 1], [(1.5, 0.5), (1.5, 0.5), (2.0, 0.75)]),
+        ("1", (0.9, 0.55, 0.05), [0], [(-0.2, -0.9)]),
+    ]
+    out = []
+    for name, c, times, keys in balls:
+        motion = ""
+        if len(times) > 1:
+            motion = ("    MotionBegin [%s]\n" % " ".join("%g" % t for t in times) +
+                      "".join("      Translate %g %g %g\n" % (x, r, z) for x, z in keys) +
+                      "    MotionEnd\n")
+        else:
+            motion = "    Translate %g %g %g\n" % (keys[0][0], r, keys[0][1])
+        out.append("  AttributeBegin  # the %s ball\n    Color [%g %g %g]\n"
+                   '    Surface "glossy" "Kd" 0.6 "Ks" 0.6 "Kr" 0.25 "roughness" 0.01 '
+                   '"samples" 9 "envname" "room.env"\n%s    Sphere %g %g %g 360\n  AttributeEnd'
+                   % (name, c[0], c[1], c[2], motion, r, -r, r))
+    return header("fig8_billiard_balls", 480, 320, 6, "Shutter 0 1\n") + """Projection "perspective" "fov" 32
+Translate 0 -0.1 7
+Rotate -42 1 0 0
+WorldBegin
+  LightSource "ambientlight" 1 "intensity" 0.1
+  AttributeBegin
+    Attribute "light" "shadows" ["on"] "shadowmapsize" [512] "shadowmapcount" [16]
+    AreaLightSource "arealight" 2 "intensity" 40 "samples" 16
+    Surface "constant"
+    Translate 0 5 0.6
+    Polygon "P" [-1.2 0 -0.7  1.2 0 -0.7  1.2 0 0.7  -1.2 0 0.7]
+  AttributeEnd
+  Illuminate 2 1
+  AttributeBegin
+    Color [0.1 0.42 0.2]
+    Surface "matte"
+    Polygon "P" [-8 0 -4  8 0 -4  8 0 12  -8 0 12]
+  AttributeEnd
+  AttributeBegin
+    # The balls reflect the room as seen from above the table: the felt and the lamp.
+    Attribute "reflection" "map" ["room.env"] "mapsize" [256] "from" [0 0.3 0]
+    # Balls that rest for part of the frame are seen sharp then: no coarser dicing for motion.
+    GeometricApproximation "motionfactor" 0
+%s
+  AttributeEnd
 WorldEnd
 """ % "\n".join(out)
 
@@ -192,7 +329,8 @@ def wood_ppm(n=256):
 
 os.makedirs(root, exist_ok=True)
 for name, text in [("fig3_motion_intersection", fig3()), ("fig4_depth_of_field", fig4()),
-                   ("fig5_wooden_spheres", fig5()), ("fig6_balls_in_motion", fig6())]:
+                   ("fig5_wooden_spheres", fig5()), ("fig6_balls_in_motion", fig6()),
+                   ("fig7_paper_clip", fig7()), ("fig8_billiard_balls", fig8())]:
     with open(os.path.join(root, name + ".rib"), "w") as f:
         f.write(text)
 with open(os.path.join(root, "wood.ppm"), "wb") as f:

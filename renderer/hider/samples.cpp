@@ -105,6 +105,11 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                     lens[i] = Vec2((lx + jitter()) / s.nx, (ly + jitter()) / s.ny);
                 }
             }
+            if (s.tiledTime && N == 1) {
+                static constexpr int bayer[16] = {0, 8,  2, 10, 12, 4, 14, 6,
+                                                  3, 11, 1, 9,  15, 7, 13, 5};
+                times[0] = (bayer[(py & 3) * 4 + (px & 3)] + jitter()) / 16;
+            }
             size_t base = out.pixelIndex(px, py) * N;
             for (int i = 0; i < N; ++i) {
                 // Stored at the index of its time stratum when times matter, else of its image

@@ -22,6 +22,9 @@ struct SampleSettings {
     bool motion = false;  // sample times in [shutterOpen, shutterClose]
     float shutterOpen = 0, shutterClose = 0;
     bool lens = false;  // sample lens positions on the unit disk
+    // With one sample per pixel, take each pixel's time stratum from a 4 x 4 ordered-dither
+    // tile, so any 4 x 4 block of pixels covers the shutter evenly (time-sampled depth maps).
+    bool tiledTime = false;
     uint64_t seed = 0;
     int frame = 0;
     int perPixel() const { return nx * ny; }

@@ -176,6 +176,7 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
                                                 });
     if (!moving) d.shutterOpen = d.shutterClose = 0;
     d.jitter = view.jitter || moving;
+    d.tiledTime = moving;
     d.filter = {"box", 1, 1};
     d.depthFilter = view.depthFilter;
     d.cameraFromWorld = TransformKeys::fromKeys({0.0f}, {view.lightFromWorld});

@@ -221,6 +221,7 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     sampling.shutterOpen = options.shutterOpen;
     sampling.shutterClose = options.shutterClose;
     sampling.lens = camera.depthOfField;
+    sampling.tiledTime = options.tiledTime;
     sampling.seed = settings.seed;
     sampling.frame = scene.frame;
     HiderSettings hs;

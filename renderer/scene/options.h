@@ -57,6 +57,7 @@ struct Options {
     std::map<std::string, Quantize> aovQuantize;
     std::vector<DisplaySpec> displays;
     bool jitter = true;
+    bool tiledTime = false;  // set by the renderer for time-sampled depth maps (SampleSettings)
     DepthFilter depthFilter = DepthFilter::Min;
     std::string sampler = "stratified";
     // Limits
