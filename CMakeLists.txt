@@ -66,6 +66,18 @@ if(BUILD_TESTING AND EXISTS "${PENUMBRA_CORPUS}")
   endforeach()
 endif()
 
+# The paper's figures render (small) through the command, with the passes they ask for.
+if(BUILD_TESTING)
+  file(GLOB PAPER_RIBS "${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper/*.rib")
+  foreach(rib ${PAPER_RIBS})
+    get_filename_component(name "${rib}" NAME_WE)
+    add_test(NAME "paper:${name}"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/render_paper_scene.sh
+        $<TARGET_FILE:penumbra> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper ${name})
+    set_tests_properties("paper:${name}" PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()
+
 # tools/convergence: the samplers' error against N on motion and defocus (README table).
 add_executable(penumbra_convergence tools/convergence.cpp)
 target_link_libraries(penumbra_convergence PRIVATE penumbra_core)

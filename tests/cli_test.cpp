@@ -87,3 +87,27 @@ TEST_CASE("bad usage exits 2") {
     CHECK(run("--frobnicate in.rib", good).status == 2);
     CHECK(run("--help").status == 0);
 }
+
+TEST_CASE("a sequence reuses a light's automatic map and --stats says so per light") {
+    std::string frame =
+        "FrameBegin 1\nFormat 32 24 1\nDisplay \"seq.tif\" \"file\" \"rgba\"\n"
+        "Projection \"perspective\"\nTranslate 0 0 4\nWorldBegin\n"
+        "Attribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" [64]\n"
+        "LightSource \"spotlight\" 1 \"from\" [0 3 -1] \"to\" [0 0 0]\n"
+        "Polygon \"P\" [-2 -1 -2  2 -1 -2  2 -1 2  -2 -1 2]\nSphere 0.5 -0.5 0.5 360\n"
+        "WorldEnd\nFrameEnd\n";
+    Run r = run("--quiet --stats seq.json in.rib", frame + frame);
+    REQUIRE(r.status == 0);
+    std::ifstream s(scratch() / "seq.json");
+    std::string json((std::istreambuf_iterator<char>(s)), {});
+    size_t second = json.find("{\"frame\"", json.find("{\"frame\"") + 1);
+    REQUIRE(second != std::string::npos);
+    CHECK(json.find("\"name\": \"spotlight\", \"maps\": 1, \"maps_reused\": 0") < second);
+    CHECK(json.find("\"name\": \"spotlight\", \"maps\": 0, \"maps_reused\": 1", second) !=
+          std::string::npos);
+    // A count of maps out of range is a FILE:LINE error.
+    Run bad =
+        run("--quiet in.rib", "WorldBegin\nAttribute \"light\" \"shadowmapcount\" [0]\nWorldEnd\n");
+    CHECK(bad.status == 1);
+    CHECK(bad.err.find("in.rib:2: error") != std::string::npos);
+}
