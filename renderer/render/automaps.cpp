@@ -28,6 +28,23 @@ Mat4 lookAt(const Vec3 &from, const Vec3 &to) {
     return m;
 }
 
+// World-space points spread over a primitive at every motion key (each through the camera of
+// its own time): enough to bound it.
+std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFromWorld) {
+    constexpr int n = 5;  // samplesPerKey = n * n
+    Vec2 uv[n * n];
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) uv[j * n + i] = Vec2(i / float(n - 1), j / float(n - 1));
+    std::vector<Vec3> out;
+    Vec3 P[n * n];
+    for (int key = 0; key < int(p.times.size()); ++key) {
+        p.positions(key, n * n, uv, P);
+        Mat4 worldFromCamera = glm::inverse(cameraFromWorld.at(p.times[key]));
+        for (const Vec3 &q : P) out.push_back(transformPoint(worldFromCamera, q));
+    }
+    return out;
+}
+
 std::shared_ptr<const ShadowMap> MapCache::find(uint64_t key) {
     std::lock_guard lock(mutex_);
     if (auto it = current_.find(key); it != current_.end()) return it->second;
@@ -51,27 +68,10 @@ void MapCache::nextFrame() {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+constexpr int samplesPerKey = 25;  // of worldSamples
 
 bool isEmitterOf(const Primitive &p, int areaLight) {
     return areaLight >= 0 && p.attributes->areaLight == areaLight;
-}
-
-// World-space points spread over a primitive at every motion key (each through the camera of
-// its own time): enough to bound it.
-constexpr int samplesPerKey = 25;
-std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFromWorld) {
-    constexpr int n = 5;
-    Vec2 uv[n * n];
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) uv[j * n + i] = Vec2(i / float(n - 1), j / float(n - 1));
-    std::vector<Vec3> out;
-    Vec3 P[n * n];
-    for (int key = 0; key < int(p.times.size()); ++key) {
-        p.positions(key, n * n, uv, P);
-        Mat4 worldFromCamera = glm::inverse(cameraFromWorld.at(p.times[key]));
-        for (const Vec3 &q : P) out.push_back(transformPoint(worldFromCamera, q));
-    }
-    return out;
 }
 
 // Whether a primitive moves in the world (not only against a moving camera).

@@ -16,6 +16,10 @@ namespace penumbra {
 // Camera-from-world of a camera at `from` looking at `to` (RenderMan: +z ahead, +y up).
 Mat4 lookAt(const Vec3 &from, const Vec3 &to);
 
+// World-space points spread over a primitive (5 x 5 per motion key, each key through the camera
+// of its own time): enough to bound it.
+std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFromWorld);
+
 // What a depth map is rendered from.
 struct DepthView {
     Mat4 lightFromWorld{1.0};

@@ -6,6 +6,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "renderer/film/film.h"
+#include "renderer/render/automaps.h"
 #include "shading/envmap.h"
 
 namespace penumbra {
@@ -38,33 +39,29 @@ namespace {
 // continues the ray from the mirrored eye); otherwise the centre of its bound.
 Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members, bool *planar) {
     *planar = false;
-    Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
-    constexpr int n = 5;
-    Vec2 uv[n * n];
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) uv[j * n + i] = Vec2(i / float(n - 1), j / float(n - 1));
-    std::vector<Vec3> pts;
+    std::vector<Vec3> pts;  // never empty: every primitive has samples
     for (size_t m : members) {
-        Vec3 P[n * n];
-        scene.primitives[m].positions(0, n * n, uv, P);
-        for (const Vec3 &q : P) pts.push_back(transformPoint(worldFromCamera, q));
+        std::vector<Vec3> w = worldSamples(scene.primitives[m], scene.options.cameraFromWorld);
+        pts.insert(pts.end(), w.begin(), w.end());
     }
     Vec3 lo(1e30f), hi(-1e30f);
     for (const Vec3 &p : pts) lo = glm::min(lo, p), hi = glm::max(hi, p);
     Vec3 centre = 0.5f * (lo + hi);
-    // A plane through the samples: the largest cross product of spans from the first point.
-    Vec3 normal(0.0f);
-    for (size_t i = 1; i < pts.size(); ++i)
-        for (size_t j = i + 1; j < pts.size(); ++j) {
-            Vec3 c = glm::cross(pts[i] - pts[0], pts[j] - pts[0]);
-            if (glm::dot(c, c) > glm::dot(normal, normal)) normal = c;
-        }
+    // A plane through the samples: the first point, the farthest from it, and the one farthest
+    // from the line through both.
+    Vec3 far = pts[0], normal(0.0f);
+    for (const Vec3 &p : pts)
+        if (glm::length(p - pts[0]) > glm::length(far - pts[0])) far = p;
+    for (const Vec3 &p : pts) {
+        Vec3 c = glm::cross(far - pts[0], p - pts[0]);
+        if (glm::dot(c, c) > glm::dot(normal, normal)) normal = c;
+    }
     float extent = glm::length(hi - lo);
     if (!(glm::length(normal) > 0) || !(extent > 0)) return centre;
     normal = glm::normalize(normal);
     for (const Vec3 &p : pts)
         if (std::abs(glm::dot(p - pts[0], normal)) > 1e-4f * extent) return centre;  // curved
-    Vec3 eye = transformPoint(worldFromCamera, Vec3(0.0f));
+    Vec3 eye = transformPoint(glm::inverse(scene.options.cameraFromWorld.matrices[0]), Vec3(0.0f));
     *planar = true;
     return eye - 2 * glm::dot(eye - pts[0], normal) * normal;
 }
