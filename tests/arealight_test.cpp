@@ -145,3 +145,27 @@ TEST_CASE("an area light without geometry warns and gives no light") {
     CHECK(!s.lights[0].shader);
     CHECK(diag.warningCount() == 1);
 }
+
+TEST_CASE("area-light shadows and reflection maps render the same on 1 and 2 threads") {
+    std::string rib =
+        "Format 48 36 1\nPixelSamples 2 2\nShutter 0 1\nProjection \"perspective\" \"fov\" 45\n"
+        "Translate 0 -0.5 5\nRotate -30 1 0 0\nWorldBegin\nAttributeBegin\n"
+        "Attribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" [128] \"shadowmapcount\" [4]\n"
+        "AreaLightSource \"arealight\" 1 \"intensity\" [10]\nTranslate 0 3 0\n"
+        "Polygon \"P\" [-0.5 0 -0.5  0.5 0 -0.5  0.5 0 0.5  -0.5 0 0.5]\nAttributeEnd\n"
+        "Illuminate 1 1\nAttributeBegin\nAttribute \"reflection\" \"map\" [\"f.env\"] \"mapsize\" "
+        "[32]\n"
+        "Surface \"glossy\" \"Kr\" [0.5] \"samples\" [4] \"envname\" [\"f.env\"]\n"
+        "Polygon \"P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3]\nAttributeEnd\n"
+        "MotionBegin [0 1]\nTranslate 0 1 0\nTranslate 0.5 1 0\nMotionEnd\n"
+        "Sphere 0.5 -0.5 0.5 360\nWorldEnd\n";
+    FrameResult one = test::renderRib(rib, 1), two = test::renderRib(rib, 2);
+    CHECK(one.stats.shadowMaps == 4);
+    CHECK(one.stats.reflectionMaps == 1);
+    bool same = true;
+    for (int y = 0; y < 36; ++y)
+        for (int x = 0; x < 48; ++x)
+            for (int c = 0; c < 4; ++c)
+                same &= one.film->pixel(x, y)[c] == two.film->pixel(x, y)[c];
+    CHECK(same);
+}

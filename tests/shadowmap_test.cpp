@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "helpers.h"
 #include "shading/shadowmap.h"
 
 using namespace penumbra;
@@ -118,4 +119,45 @@ TEST_CASE("a flat floor does not shadow itself at the default bias") {
         withLight("LightSource \"shadowspot\" 1 " + spot + " \"shadowname\" \"" + tex + "\"");
     CHECK(run(dir.string(), rib, &err) == 1);
     CHECK(err.find("in.rib:24: error: \"" + tex + "\" is not a shadow map") != std::string::npos);
+}
+
+TEST_CASE("a shadowed light declared before WorldBegin finds its map like one inside the world") {
+    fs::path dir = fs::temp_directory_path() / ("penumbra-shadow-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    std::string err;
+    // The light's depth pass, with a square above the floor to cast a shadow.
+    std::string pass = floorScene.substr(0, floorScene.find("FrameBegin 2"));
+    pass.replace(pass.find("WorldEnd"), 0, "Polygon \"P\" [-1 1 -1  1 1 -1  1 1 1  -1 1 1]\n");
+    REQUIRE(run(dir.string(), pass, &err) == 0);
+    std::string map = (dir / "light.shad").string();
+    const std::string camera =
+        "Format 48 48 1\nPixelSamples 2 2\nProjection \"perspective\" \"fov\" 50\n";
+    const std::string view = "Translate 0 0 6\nRotate -45 1 0 0\n";
+    auto light = [&](const std::string &from, const std::string &to) {
+        return "LightSource \"shadowspot\" 1 \"from\" [" + from + "] \"to\" [" + to +
+               "] \"intensity\" 30 \"coneangle\" 0.9 \"shadowname\" \"" + map + "\"\n";
+    };
+    const std::string world =
+        "Surface \"matte\"\nPolygon \"P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]\nWorldEnd\n";
+    std::string inside = camera + view + "WorldBegin\n" + light("0 4 -3", "0 0 0") + world;
+    // The same light before the camera transform: its points in camera space.
+    Mat4 cameraFromWorld = test::parseScenes(inside)[0]->options.cameraFromWorld.matrices[0];
+    auto cam = [&](Vec3 p) {
+        Vec3 c = transformPoint(cameraFromWorld, p);
+        char b[96];
+        std::snprintf(b, sizeof b, "%.9g %.9g %.9g", c.x, c.y, c.z);
+        return std::string(b);
+    };
+    std::string before = camera + light(cam(Vec3(0, 4, -3)), cam(Vec3(0, 0, 0))) + view +
+                         "WorldBegin\nIlluminate 1 1\n" + world;
+    FrameResult a = test::renderRib(inside), b = test::renderRib(before);
+    double shadowed = 0, diff = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            diff =
+                std::max(diff, double(std::abs(a.film->pixel(x, y)[0] - b.film->pixel(x, y)[0])));
+            shadowed += a.film->pixel(x, y)[0] < 0.01f;
+        }
+    CHECK(shadowed > 20);  // the square's shadow is there
+    CHECK(diff < 1e-4);
 }

@@ -45,18 +45,39 @@ std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFr
     return out;
 }
 
-std::shared_ptr<const ShadowMap> MapCache::find(uint64_t key) {
-    std::lock_guard lock(mutex_);
-    if (auto it = current_.find(key); it != current_.end()) return it->second;
-    auto it = previous_.find(key);
-    if (it == previous_.end()) return nullptr;
-    current_[key] = it->second;
-    return it->second;
+namespace {
+
+// Equal within a relative 1e-4 (absolute below 1): above the float roundings of positions seen
+// through another camera (1e-5 measured), far below any motion that shows.
+bool samePrint(const std::vector<float> &a, const std::vector<float> &b) {
+    if (a.size() != b.size()) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+        if (!(std::abs(a[i] - b[i]) <= 1e-4f * std::max({1.0f, std::abs(a[i]), std::abs(b[i])})))
+            return false;
+    return true;
 }
 
-void MapCache::insert(uint64_t key, std::shared_ptr<const ShadowMap> map) {
+}  // namespace
+
+std::shared_ptr<const ShadowMap> MapCache::find(uint64_t key, const std::vector<float> &print,
+                                                bool *earlierFrame) {
     std::lock_guard lock(mutex_);
-    current_[key] = std::move(map);
+    *earlierFrame = false;
+    for (const Entry &e : current_)
+        if (e.key == key && samePrint(e.print, print)) return e.map;
+    for (const Entry &e : previous_)
+        if (e.key == key && samePrint(e.print, print)) {
+            current_.push_back(e);
+            *earlierFrame = true;
+            return e.map;
+        }
+    return nullptr;
+}
+
+void MapCache::insert(uint64_t key, std::vector<float> print,
+                      std::shared_ptr<const ShadowMap> map) {
+    std::lock_guard lock(mutex_);
+    current_.push_back({key, std::move(print), std::move(map)});
 }
 
 void MapCache::nextFrame() {
@@ -101,52 +122,51 @@ bool touchesView(const Box &b, const DepthView &v) {
     return b.hi.z > 0 && b.lo.x <= t && b.hi.x >= -t && b.lo.y <= t && b.hi.y >= -t;
 }
 
-// A key for the map: the view, and the quantised positions and opacity of what it can see.
-uint64_t viewKey(const Scene &scene, const DepthView &view) {
-    auto bitsOf = [](float f) {
-        uint32_t u;
-        std::memcpy(&u, &f, sizeof u);
-        return uint64_t(u);
-    };
-    uint64_t h =
-        hashValues(uint64_t(view.size), view.perspective, bitsOf(view.fov), bitsOf(view.halfWidth));
-    h = hashValues(h, uint64_t(view.depthFilter), uint64_t(int64_t(view.excludeAreaLight)),
-                   view.jitter);
+// What a map depends on: a hash of its discrete settings, and the numbers that are compared
+// with a tolerance (the view, and the positions at every key, times and opacity of what it can
+// see), so the roundings of another camera, or of a camera moving between frames, do not make
+// a still scene look changed.
+struct ViewPrint {
+    uint64_t key;
+    std::vector<float> values;
+};
+
+ViewPrint viewPrint(const Scene &scene, const DepthView &view) {
+    ViewPrint f;
+    f.key = hashValues(uint64_t(view.size), view.perspective, uint64_t(view.depthFilter),
+                       uint64_t(int64_t(view.excludeAreaLight)));
+    f.key = hashValues(f.key, view.jitter);
+    f.values = {view.fov, view.halfWidth, scene.options.shutterOpen, scene.options.shutterClose};
     for (int c = 0; c < 4; ++c)
-        for (int r = 0; r < 4; ++r) h = hashValues(h, bitsOf(float(view.lightFromWorld[c][r])));
-    h = hashValues(h, bitsOf(scene.options.shutterOpen), bitsOf(scene.options.shutterClose));
+        for (int r = 0; r < 4; ++r) f.values.push_back(float(view.lightFromWorld[c][r]));
     for (const Primitive &p : scene.primitives) {
         if (isEmitterOf(p, view.excludeAreaLight)) continue;
         std::vector<Vec3> pts = worldSamples(p, scene.options.cameraFromWorld);
         Box b;
         for (const Vec3 &q : pts) b.add(transformPoint(view.lightFromWorld, q));
         if (!touchesView(b, view)) continue;
-        // Quantised so that a camera moving between frames, which changes the low bits of
-        // world positions recovered from camera space, does not look like a moving object.
-        float extent = std::max({1.0f, glm::length(b.hi - b.lo)});
-        float quantum = 1e-5f * extent;
-        h = hashValues(h, uint64_t(p.times.size()), bitsOf(p.attributes->opacity.x));
-        for (float t : p.times) h = hashValues(h, bitsOf(t));
-        for (const Vec3 &q : pts)
-            h = hashValues(h, uint64_t(int64_t(std::llround(q.x / quantum))),
-                           uint64_t(int64_t(std::llround(q.y / quantum))),
-                           uint64_t(int64_t(std::llround(q.z / quantum))));
+        f.key = hashValues(f.key, uint64_t(p.times.size()));
+        f.values.push_back(p.attributes->opacity.x);
+        f.values.insert(f.values.end(), p.times.begin(), p.times.end());
+        for (const Vec3 &q : pts) f.values.insert(f.values.end(), {q.x, q.y, q.z});
     }
-    return h;
+    f.key = hashValues(f.key, f.values.size());
+    return f;
 }
 
 }  // namespace
 
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
-                                                Diagnostics &diagnostics, bool *cached) {
+                                                Diagnostics &diagnostics, MapSource *source) {
     const Options &o = scene.options;
-    uint64_t key = 0;
-    if (cached) *cached = false;
+    ViewPrint print;
+    if (source) *source = MapSource::Rendered;
     if (settings.mapCache) {
-        key = viewKey(scene, view);
-        if (auto map = settings.mapCache->find(key)) {
-            if (cached) *cached = true;
+        print = viewPrint(scene, view);
+        bool earlier = false;
+        if (auto map = settings.mapCache->find(print.key, print.values, &earlier)) {
+            if (source) *source = earlier ? MapSource::Reused : MapSource::Shared;
             return map;
         }
     }
@@ -217,7 +237,7 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     auto map = std::make_shared<ShadowMap>(d.xres, d.yres, std::move(z), view.lightFromWorld,
                                            cam.screenFromCamera() * view.lightFromWorld);
     map->setTimeSampled(moving);
-    if (settings.mapCache) settings.mapCache->insert(key, map);
+    if (settings.mapCache) settings.mapCache->insert(print.key, std::move(print.values), map);
     return map;
 }
 
@@ -256,7 +276,10 @@ Box sceneBox(const Scene &scene, int excludeAreaLight) {
 
 struct MapTally {
     LightStats &stats;
-    void count(bool cached) { cached ? ++stats.mapsReused : ++stats.maps; }
+    void count(MapSource s) {
+        if (s == MapSource::Rendered) ++stats.maps;
+        if (s == MapSource::Reused) ++stats.mapsReused;
+    }
 };
 
 std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
@@ -269,7 +292,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
     Vec3 to = lightPoint(light, worldFromCamera, "to", Vec3(0, 0, 1));
     std::string kind = baseName(light.name);
     std::vector<std::shared_ptr<const ShadowMap>> maps;
-    bool cached = false;
+    MapSource cached = MapSource::Rendered;
     DepthView view;
     view.size = light.mapSize;
     if (kind == "spot") {
@@ -365,7 +388,7 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                     }
                 }
                 view.fov = 2 * std::atan(std::min(tangent * 1.05f, 3.7320508f)) * 180 / Pi;
-                bool cached = false;
+                MapSource cached = MapSource::Rendered;
                 shadows.maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached));
                 tally.count(cached);
                 // The stratum's half extent along the map's axes, from its corners.

@@ -40,22 +40,35 @@ struct DepthView {
 // last frame used are kept, so a long sequence does not accumulate them.
 class MapCache {
   public:
-    std::shared_ptr<const ShadowMap> find(uint64_t key);
-    void insert(uint64_t key, std::shared_ptr<const ShadowMap> map);
+    // A map whose key matches and whose numbers (`print`) agree within a tolerance;
+    // `earlierFrame` says whether an earlier frame made it (else a pass of this frame did).
+    std::shared_ptr<const ShadowMap> find(uint64_t key, const std::vector<float> &print,
+                                          bool *earlierFrame);
+    void insert(uint64_t key, std::vector<float> print, std::shared_ptr<const ShadowMap> map);
     // Call between frames: maps the finished frame did not use are dropped.
     void nextFrame();
 
   private:
+    struct Entry {
+        uint64_t key;
+        std::vector<float> print;
+        std::shared_ptr<const ShadowMap> map;
+    };
     std::mutex mutex_;
-    std::map<uint64_t, std::shared_ptr<const ShadowMap>> previous_, current_;
+    std::vector<Entry> previous_, current_;
 };
+
+// Where a depth map came from: rendered now, reused from an earlier frame, or shared with an
+// earlier pass of this frame (a reflection map's faces and the frame use the same lights).
+enum class MapSource { Rendered, Reused, Shared };
 
 // Renders the depth map of a view by the same pipeline: one sample per pixel, the view's depth
 // filter. With the shutter open, each texel's sample has its own time, so a
 // moving blocker leaves a time-averaged shadow instead of one position of it.
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
-                                                Diagnostics &diagnostics, bool *cached = nullptr);
+                                                Diagnostics &diagnostics,
+                                                MapSource *source = nullptr);
 
 // The scene with every light built: automatic maps rendered and area lights given their
 // emitters. `stats` gets one entry per light with the maps rendered (or reused) and their time.

@@ -75,8 +75,10 @@ bool needsReflectionMaps(const Scene &scene) {
 }
 
 Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
-                         Diagnostics &diagnostics, const std::string &directory, int *maps) {
+                         Diagnostics &diagnostics, const std::string &directory, int *maps,
+                         std::vector<LightStats> *lights) {
     Scene out = scene;
+    lights->assign(scene.lights.size(), LightStats{});
     out.makeReflectionMaps = false;
     *maps = 0;
     // The reflectors of each map, and where they are.
@@ -92,13 +94,11 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
         if (!a.hasReflectionFrom) from = reflectorViewpoint(scene, members, &planar);
         // A mirror-eye map keeps the distance to what it sees, for lookups with parallax.
         int channels = planar ? 4 : 3;
-        // The scene without its reflectors, as the six face cameras see it.
+        // The scene as the six face cameras see it: without its reflectors, which still cast
+        // shadows (the lights' maps are the frame's, shared through the map cache).
         Scene world = scene;
         world.makeReflectionMaps = false;
-        world.primitives.clear();
-        for (size_t i = 0; i < scene.primitives.size(); ++i)
-            if (scene.primitives[i].attributes->reflectionMap != name)
-                world.primitives.push_back(scene.primitives[i]);
+        world.hiddenReflector = name;
         int size = a.reflectionMapSize;
         std::vector<std::vector<float>> faces(6);
         for (int k = 0; k < 6; ++k) {
@@ -123,6 +123,11 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
             s.progress = s.summary = false;
             s.outputOverride.clear();
             FrameResult r = renderFrame(face, s, diagnostics);
+            for (size_t l = 0; l < lights->size() && l < r.stats.lights.size(); ++l) {
+                (*lights)[l].maps += r.stats.lights[l].maps;
+                (*lights)[l].mapsReused += r.stats.lights[l].mapsReused;
+                (*lights)[l].mapSeconds += r.stats.lights[l].mapSeconds;
+            }
             faces[k].resize(size_t(size) * size * channels);
             for (int y = 0; y < size; ++y)
                 for (int x = 0; x < size; ++x) {

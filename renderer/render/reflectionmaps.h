@@ -16,8 +16,10 @@ Scene sceneFromCamera(const Scene &scene, const TransformKeys &cameraFromWorld);
 bool needsReflectionMaps(const Scene &scene);
 
 // Renders every reflection map the scene asks for into files under `directory` and returns
-// the scene with their names bound (Scene::textureFiles). `maps` counts what was rendered.
+// the scene with their names bound (Scene::textureFiles). `maps` counts what was rendered;
+// `lights` gets the shadow maps the faces' lights rendered, per light.
 Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
-                         Diagnostics &diagnostics, const std::string &directory, int *maps);
+                         Diagnostics &diagnostics, const std::string &directory, int *maps,
+                         std::vector<LightStats> *lights);
 
 }  // namespace penumbra

@@ -99,9 +99,17 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
         int maps = 0;
         FrameResult r;
         try {
-            Scene withMaps = prepareReflections(scene, s, diagnostics, dir, &maps);
+            std::vector<LightStats> faceLights;
+            Scene withMaps = prepareReflections(scene, s, diagnostics, dir, &maps, &faceLights);
             double mapSeconds = seconds(t0, Clock::now());
             r = renderFrame(withMaps, s, diagnostics);
+            // The lights' maps the faces rendered are this frame's too.
+            for (size_t l = 0; l < faceLights.size() && l < r.stats.lights.size(); ++l) {
+                r.stats.lights[l].maps += faceLights[l].maps;
+                r.stats.lights[l].mapsReused += faceLights[l].mapsReused;
+                r.stats.lights[l].mapSeconds += faceLights[l].mapSeconds;
+                r.stats.shadowMaps += faceLights[l].maps;
+            }
             r.stats.reflectionMaps = maps;
             r.stats.reflectionMapSeconds = mapSeconds;
             r.stats.total += mapSeconds;
@@ -171,7 +179,9 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     StageTimer diceTime, shadeTime, hideTime, filterTime;
     tbb::parallel_for(size_t(0), scene.primitives.size(), [&](size_t i) {
         auto t0 = Clock::now();
-        dicer.split(scene.primitives[i], perPrimitive[i]);
+        const Primitive &p = scene.primitives[i];
+        if (scene.hiddenReflector.empty() || p.attributes->reflectionMap != scene.hiddenReflector)
+            dicer.split(p, perPrimitive[i]);
         diceTime.add(t0, Clock::now());
     });
     std::vector<Piece> pieces;

@@ -304,8 +304,13 @@ void RiContext::worldBegin(const Request &req) {
     coordinateSystems_["world"] = TransformKeys{};
     scene_.primitives.clear();
     scene_.frame = frame_;
-    // Lights declared before WorldBegin keep their handles and indices.
+    // Lights declared before WorldBegin keep their handles and indices; now that the camera is
+    // known, the shadowed ones can find their maps in world space.
     scene_.lights = cameraLights_;
+    Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
+    for (LightInstance &l : scene_.lights)
+        if (l.shader)
+            l.shader = makeLightShader(l.name, l.params, l.cameraFromLight, worldFromCamera, l.where);
     Attributes &a = mutableAttributes();
     a.lightsOn.resize(scene_.lights.size());
 }

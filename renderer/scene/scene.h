@@ -37,6 +37,8 @@ struct Scene {
     std::map<std::string, MadeEnvironment> textureFiles;
     // False for the frames the renderer makes maps with, so that they make none of their own.
     bool makeReflectionMaps = true;
+    // The faces of a reflection map do not see its reflector, though its lights' maps do.
+    std::string hiddenReflector;
 };
 
 }  // namespace penumbra
