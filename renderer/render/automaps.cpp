@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <tbb/parallel_for.h>
+
 #include "renderer/film/film.h"
 #include "renderer/scene/camera.h"
 #include "renderer/util/random.h"
@@ -43,6 +45,14 @@ std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFr
         for (const Vec3 &q : P) out.push_back(transformPoint(worldFromCamera, q));
     }
     return out;
+}
+
+WorldPoints sceneWorldPoints(const Scene &scene) {
+    WorldPoints points(scene.primitives.size());
+    tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+        points[i] = worldSamples(scene.primitives[i], scene.options.cameraFromWorld);
+    });
+    return points;
 }
 
 namespace {
@@ -96,9 +106,8 @@ bool isEmitterOf(const Primitive &p, int areaLight) {
 }
 
 // Whether a primitive moves in the world (not only against a moving camera).
-bool movesInWorld(const Primitive &p, const TransformKeys &cameraFromWorld) {
+bool movesInWorld(const Primitive &p, const std::vector<Vec3> &w) {
     if (!p.isMoving()) return false;
-    std::vector<Vec3> w = worldSamples(p, cameraFromWorld);
     float extent = 0;
     for (int i = 0; i < samplesPerKey; ++i) extent = std::max(extent, glm::length(w[i] - w[0]));
     for (size_t i = samplesPerKey; i < w.size(); ++i)
@@ -131,7 +140,7 @@ struct ViewPrint {
     std::vector<float> values;
 };
 
-ViewPrint viewPrint(const Scene &scene, const DepthView &view) {
+ViewPrint viewPrint(const Scene &scene, const DepthView &view, const WorldPoints &points) {
     ViewPrint f;
     f.key = hashValues(uint64_t(view.size), view.perspective, uint64_t(view.depthFilter),
                        uint64_t(int64_t(view.excludeAreaLight)));
@@ -139,9 +148,10 @@ ViewPrint viewPrint(const Scene &scene, const DepthView &view) {
     f.values = {view.fov, view.halfWidth, scene.options.shutterOpen, scene.options.shutterClose};
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r) f.values.push_back(float(view.lightFromWorld[c][r]));
-    for (const Primitive &p : scene.primitives) {
+    for (size_t i = 0; i < scene.primitives.size(); ++i) {
+        const Primitive &p = scene.primitives[i];
         if (isEmitterOf(p, view.excludeAreaLight)) continue;
-        std::vector<Vec3> pts = worldSamples(p, scene.options.cameraFromWorld);
+        const std::vector<Vec3> &pts = points[i];
         Box b;
         for (const Vec3 &q : pts) b.add(transformPoint(view.lightFromWorld, q));
         if (!touchesView(b, view)) continue;
@@ -158,12 +168,18 @@ ViewPrint viewPrint(const Scene &scene, const DepthView &view) {
 
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
-                                                Diagnostics &diagnostics, MapSource *source) {
+                                                Diagnostics &diagnostics, MapSource *source,
+                                                const WorldPoints *points) {
+    WorldPoints own;
+    if (!points) {
+        own = sceneWorldPoints(scene);
+        points = &own;
+    }
     const Options &o = scene.options;
     ViewPrint print;
     if (source) *source = MapSource::Rendered;
     if (settings.mapCache) {
-        print = viewPrint(scene, view);
+        print = viewPrint(scene, view, *points);
         bool earlier = false;
         if (auto map = settings.mapCache->find(print.key, print.values, &earlier)) {
             if (source) *source = earlier ? MapSource::Reused : MapSource::Shared;
@@ -190,10 +206,9 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     d.shutterOpen = o.shutterOpen;
     d.shutterClose = o.shutterClose;
     // Time-sampled depth only when something moves: a still scene pays nothing for its shutter.
-    bool moving = o.motionBlur() && std::any_of(scene.primitives.begin(), scene.primitives.end(),
-                                                [&](const Primitive &p) {
-                                                    return movesInWorld(p, o.cameraFromWorld);
-                                                });
+    bool moving = false;
+    for (size_t i = 0; i < scene.primitives.size() && o.motionBlur() && !moving; ++i)
+        moving = movesInWorld(scene.primitives[i], (*points)[i]);
     if (!moving) d.shutterOpen = d.shutterClose = 0;
     d.jitter = view.jitter || moving;
     d.tiledTime = moving;
@@ -265,11 +280,11 @@ std::string baseName(const std::string &name) {
 }
 
 // Every primitive's world samples, for views that must cover the scene.
-Box sceneBox(const Scene &scene, int excludeAreaLight) {
+Box sceneBox(const Scene &scene, const WorldPoints &points, int excludeAreaLight) {
     Box b;
-    for (const Primitive &p : scene.primitives) {
-        if (isEmitterOf(p, excludeAreaLight)) continue;
-        for (const Vec3 &q : worldSamples(p, scene.options.cameraFromWorld)) b.add(q);
+    for (size_t i = 0; i < scene.primitives.size(); ++i) {
+        if (isEmitterOf(scene.primitives[i], excludeAreaLight)) continue;
+        for (const Vec3 &q : points[i]) b.add(q);
     }
     return b;
 }
@@ -285,8 +300,8 @@ struct MapTally {
 std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
                                                            const LightInstance &light,
                                                            const RenderSettings &settings,
-                                                           Diagnostics &diagnostics,
-                                                           MapTally tally) {
+                                                           Diagnostics &diagnostics, MapTally tally,
+                                                           const WorldPoints &points) {
     Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
     Vec3 from = lightPoint(light, worldFromCamera, "from", Vec3(0, 0, 0));
     Vec3 to = lightPoint(light, worldFromCamera, "to", Vec3(0, 0, 1));
@@ -300,11 +315,11 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         float cone = light.params.getFloat("coneangle", radians(30));
         view.lightFromWorld = lookAt(from, to);
         view.fov = std::clamp(2 * cone * 180 / Pi * 1.1f, 5.0f, 170.0f);
-        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached));
+        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
         tally.count(cached);
     } else if (kind == "distant") {
         // An orthographic view along the light over the whole scene, its eye outside it.
-        Box b = sceneBox(scene, -1);
+        Box b = sceneBox(scene, points, -1);
         if (b.empty()) return maps;
         Vec3 centre = 0.5f * (b.lo + b.hi);
         float radius = std::max(0.5f * glm::length(b.hi - b.lo), 1e-3f);
@@ -312,7 +327,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         view.perspective = false;
         view.lightFromWorld = lookAt(centre - dir * (2 * radius), centre);
         view.halfWidth = radius * 1.01f;
-        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached));
+        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
         tally.count(cached);
     } else if (kind == "point") {
         // Six 90-degree faces (px nx py ny pz nz), a little wider so that their seams overlap.
@@ -320,7 +335,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         for (const Vec3 &a : axes) {
             view.lightFromWorld = lookAt(from, from + a);
             view.fov = 92;
-            maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached));
+            maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
             tally.count(cached);
         }
     }
@@ -329,7 +344,8 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
 
 std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                                             const RenderSettings &settings,
-                                            Diagnostics &diagnostics, MapTally tally) {
+                                            Diagnostics &diagnostics, MapTally tally,
+                                            const WorldPoints &points) {
     const LightInstance &light = scene.lights[index];
     Emitter emitter;
     bool twoSided = false;
@@ -362,7 +378,7 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
         shadows.mx = shadows.my = m;
         shadows.lookup.samples = int(light.params.getFloat("shadowsamples", 16));
         shadows.lookup.bias = light.params.getFloat("bias", shadows.lookup.bias);
-        Box all = sceneBox(scene, index);
+        Box all = sceneBox(scene, points, index);
         Vec3 centroid = all.empty() ? Vec3(0.0f) : 0.5f * (all.lo + all.hi);
         for (int b = 0; b < m; ++b)
             for (int a = 0; a < m; ++a) {
@@ -379,9 +395,9 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                 view.jitter = true;
                 view.lightFromWorld = lookAt(origin, origin + axis);
                 float tangent = 0.1f;
-                for (const Primitive &p : scene.primitives) {
-                    if (isEmitterOf(p, index)) continue;
-                    for (const Vec3 &q : worldSamples(p, scene.options.cameraFromWorld)) {
+                for (size_t i = 0; i < scene.primitives.size(); ++i) {
+                    if (isEmitterOf(scene.primitives[i], index)) continue;
+                    for (const Vec3 &q : points[i]) {
                         Vec3 l = transformPoint(view.lightFromWorld, q);
                         if (l.z > 1e-4f)
                             tangent = std::max({tangent, std::abs(l.x) / l.z, std::abs(l.y) / l.z});
@@ -389,7 +405,8 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                 }
                 view.fov = 2 * std::atan(std::min(tangent * 1.05f, 3.7320508f)) * 180 / Pi;
                 MapSource cached = MapSource::Rendered;
-                shadows.maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached));
+                shadows.maps.push_back(
+                    renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
                 tally.count(cached);
                 // The stratum's half extent along the map's axes, from its corners.
                 Box extent;
@@ -413,6 +430,7 @@ Scene prepareLights(const Scene &scene, const RenderSettings &settings, Diagnost
     Scene out = scene;
     Mat4 worldFromCamera = glm::inverse(scene.options.cameraFromWorld.matrices[0]);
     stats.assign(scene.lights.size(), LightStats{});
+    WorldPoints points = sceneWorldPoints(scene);  // bounds and map keys, once for every map
     for (size_t i = 0; i < scene.lights.size(); ++i) {
         LightInstance &light = out.lights[i];
         stats[i].name = light.name;
@@ -420,9 +438,9 @@ Scene prepareLights(const Scene &scene, const RenderSettings &settings, Diagnost
         auto t0 = Clock::now();
         MapTally tally{stats[i]};
         if (light.area) {
-            light.shader = buildAreaLight(scene, int(i), settings, diagnostics, tally);
+            light.shader = buildAreaLight(scene, int(i), settings, diagnostics, tally, points);
         } else {
-            auto maps = standardMaps(scene, light, settings, diagnostics, tally);
+            auto maps = standardMaps(scene, light, settings, diagnostics, tally, points);
             if (!maps.empty())
                 light.shader = makeMappedLight(baseName(light.name) + "light", light.params,
                                                light.cameraFromLight, worldFromCamera, maps);

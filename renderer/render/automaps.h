@@ -19,6 +19,9 @@ Mat4 lookAt(const Vec3 &from, const Vec3 &to);
 // World-space points spread over a primitive (5 x 5 per motion key, each key through the camera
 // of its own time): enough to bound it.
 std::vector<Vec3> worldSamples(const Primitive &p, const TransformKeys &cameraFromWorld);
+// worldSamples of every primitive of a scene, computed once for all the maps of a frame.
+using WorldPoints = std::vector<std::vector<Vec3>>;
+WorldPoints sceneWorldPoints(const Scene &scene);
 
 // What a depth map is rendered from.
 struct DepthView {
@@ -68,7 +71,8 @@ enum class MapSource { Rendered, Reused, Shared };
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
                                                 Diagnostics &diagnostics,
-                                                MapSource *source = nullptr);
+                                                MapSource *source = nullptr,
+                                                const WorldPoints *points = nullptr);
 
 // The scene with every light built: automatic maps rendered and area lights given their
 // emitters. `stats` gets one entry per light with the maps rendered (or reused) and their time.

@@ -310,7 +310,8 @@ void RiContext::worldBegin(const Request &req) {
     Mat4 worldFromCamera = glm::inverse(options_.cameraFromWorld.matrices[0]);
     for (LightInstance &l : scene_.lights)
         if (l.shader)
-            l.shader = makeLightShader(l.name, l.params, l.cameraFromLight, worldFromCamera, l.where);
+            l.shader =
+                makeLightShader(l.name, l.params, l.cameraFromLight, worldFromCamera, l.where);
     Attributes &a = mutableAttributes();
     a.lightsOn.resize(scene_.lights.size());
 }

@@ -351,7 +351,8 @@ bool RiContext::handleAttributes(const Request &req) {
             diagnostics_.warningOnce("autoshadow-camera:" + name, req.where,
                                      "automatic shadow maps need the light inside the world; \"" +
                                          name + "\" stays unshadowed");
-        } else if (attributes_->lightShadows) {
+        } else if (attributes_->lightShadows && name != "ambientlight") {
+            // An ambient light has no direction to cast shadows from: nothing to say.
             diagnostics_.warningOnce("autoshadow:" + name, req.where,
                                      "automatic shadow maps are made for spot, distant, point "
                                      "and area lights only; \"" +
