@@ -82,6 +82,9 @@ class AreaLight : public LightShader {
                     const TextureService &) const override {
         int ns = sampleCount();
         Color share = color_ / float(ns);
+        // A sample stands for its share of the emitter: nearer than that share's size its
+        // 1/d^2 would stand for more light than the share gives, and diverge on the emitter.
+        float nearest2 = emitter_.area() / float(ns);
         bool shadowed = !shadows_.maps.empty();
         auto t0 = LookupCounter::Clock::now();
         uint64_t lookups = 0;
@@ -121,7 +124,7 @@ class AreaLight : public LightShader {
                     }
                     v = visible[m];
                 }
-                Cl[s] = share * (v / d2);
+                Cl[s] = share * (v / std::max(d2, nearest2));
             }
         }
         if (shadowed) counter_.add(lookups, t0, LookupCounter::Clock::now());

@@ -169,3 +169,17 @@ TEST_CASE("area-light shadows and reflection maps render the same on 1 and 2 thr
                 same &= one.film->pixel(x, y)[c] == two.film->pixel(x, y)[c];
     CHECK(same);
 }
+
+TEST_CASE("points on and next to the emitter get finite light") {
+    PreparedLight p = prepare(edgeScene(1, 4, 0, false, false));
+    // Points over the emitter itself: some fall next to a light sample.
+    std::vector<Vec3> P;
+    for (int j = 0; j < 40; ++j)
+        for (int i = 0; i < 50; ++i) P.push_back(Vec3(-0.5f + i / 49.0f, 4, -0.5f + j / 39.0f));
+    P.push_back(Vec3(3, 4, 0));
+    std::vector<float> e = arriving(*p.light(), P);
+    for (float v : e) {
+        CHECK(std::isfinite(v));
+        CHECK(v <= 1.0f / (1.0f / 64) + 1e-3f);  // no sample brighter than its share allows
+    }
+}
