@@ -85,62 +85,73 @@ void printSummary(const FrameStats &stats, const Options &options) {
 
 }  // namespace
 
+namespace {
+
+// A frame with reflection maps: their faces first (frames of their own, lit like this one, and
+// sharing its lights' maps), then the frame, then their files are removed.
+FrameResult renderWithReflectionMaps(const Scene &scene, const RenderSettings &settings,
+                                     Diagnostics &diagnostics) {
+    auto t0 = Clock::now();
+    MapCache frameMaps;  // the faces and the frame share their lights' maps
+    RenderSettings s = settings;
+    s.summary = false;  // said once, below, with the maps' time
+    if (!s.mapCache) s.mapCache = &frameMaps;
+    // The maps' files live as long as the frame renders.
+    struct ScratchDirectory {
+        std::string path = (std::filesystem::temp_directory_path() / "penumbra-XXXXXX").string();
+        ~ScratchDirectory() {
+            std::error_code ec;
+            std::filesystem::remove_all(path, ec);
+        }
+    } dir;
+    if (!mkdtemp(dir.path.data())) throw std::runtime_error("cannot make a directory for maps");
+    int maps = 0;
+    std::vector<LightStats> faceLights;
+    Scene withMaps = prepareReflections(scene, s, diagnostics, dir.path, &maps, &faceLights);
+    double mapSeconds = seconds(t0, Clock::now());
+    FrameResult r = renderFrame(withMaps, s, diagnostics);
+    // The lights' maps the faces rendered are this frame's too.
+    for (size_t l = 0; l < faceLights.size() && l < r.stats.lights.size(); ++l) {
+        r.stats.lights[l].maps += faceLights[l].maps;
+        r.stats.lights[l].mapsReused += faceLights[l].mapsReused;
+        r.stats.lights[l].mapSeconds += faceLights[l].mapSeconds;
+        r.stats.shadowMaps += faceLights[l].maps;
+    }
+    r.stats.reflectionMaps = maps;
+    r.stats.reflectionMapSeconds = mapSeconds;
+    r.stats.total += mapSeconds;
+    if (settings.summary) printSummary(r.stats, scene.options);
+    return r;
+}
+
+// A frame whose lights need its geometry (automatic maps, area lights): built first.
+FrameResult renderWithPreparedLights(const Scene &scene, const RenderSettings &settings,
+                                     Diagnostics &diagnostics) {
+    auto t0 = Clock::now();
+    std::vector<LightStats> lightStats;
+    Scene prepared = prepareLights(scene, settings, diagnostics, lightStats);
+    double mapSeconds = seconds(t0, Clock::now());
+    RenderSettings inner = settings;
+    inner.summary = false;
+    FrameResult r = renderFrame(prepared, inner, diagnostics);
+    for (size_t i = 0; i < lightStats.size(); ++i) {
+        r.stats.shadowMaps += lightStats[i].maps;
+        r.stats.lights[i].maps = lightStats[i].maps;
+        r.stats.lights[i].mapsReused = lightStats[i].mapsReused;
+        r.stats.lights[i].mapSeconds = lightStats[i].mapSeconds;
+    }
+    r.stats.shadowMapSeconds = mapSeconds;
+    r.stats.total += mapSeconds;
+    if (settings.summary) printSummary(r.stats, scene.options);
+    return r;
+}
+
+}  // namespace
+
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics) {
-    // Reflection maps first: their faces are frames of their own, lit like this one.
-    if (needsReflectionMaps(scene)) {
-        auto t0 = Clock::now();
-        MapCache frameMaps;  // the faces and the frame share their lights' maps
-        RenderSettings s = settings;
-        s.summary = false;  // said once, below, with the maps' time
-        if (!s.mapCache) s.mapCache = &frameMaps;
-        std::string dir = (std::filesystem::temp_directory_path() / "penumbra-XXXXXX").string();
-        if (!mkdtemp(dir.data())) throw std::runtime_error("cannot make a directory for maps");
-        int maps = 0;
-        FrameResult r;
-        try {
-            std::vector<LightStats> faceLights;
-            Scene withMaps = prepareReflections(scene, s, diagnostics, dir, &maps, &faceLights);
-            double mapSeconds = seconds(t0, Clock::now());
-            r = renderFrame(withMaps, s, diagnostics);
-            // The lights' maps the faces rendered are this frame's too.
-            for (size_t l = 0; l < faceLights.size() && l < r.stats.lights.size(); ++l) {
-                r.stats.lights[l].maps += faceLights[l].maps;
-                r.stats.lights[l].mapsReused += faceLights[l].mapsReused;
-                r.stats.lights[l].mapSeconds += faceLights[l].mapSeconds;
-                r.stats.shadowMaps += faceLights[l].maps;
-            }
-            r.stats.reflectionMaps = maps;
-            r.stats.reflectionMapSeconds = mapSeconds;
-            r.stats.total += mapSeconds;
-        } catch (...) {
-            std::filesystem::remove_all(dir);
-            throw;
-        }
-        std::filesystem::remove_all(dir);
-        if (settings.summary) printSummary(r.stats, scene.options);
-        return r;
-    }
-    // Lights that need the frame's geometry (automatic maps, area lights) are built first.
-    if (needsPreparation(scene)) {
-        auto t0 = Clock::now();
-        std::vector<LightStats> lightStats;
-        Scene prepared = prepareLights(scene, settings, diagnostics, lightStats);
-        double mapSeconds = seconds(t0, Clock::now());
-        RenderSettings inner = settings;
-        inner.summary = false;
-        FrameResult r = renderFrame(prepared, inner, diagnostics);
-        for (size_t i = 0; i < lightStats.size(); ++i) {
-            r.stats.shadowMaps += lightStats[i].maps;
-            r.stats.lights[i].maps = lightStats[i].maps;
-            r.stats.lights[i].mapsReused = lightStats[i].mapsReused;
-            r.stats.lights[i].mapSeconds = lightStats[i].mapSeconds;
-        }
-        r.stats.shadowMapSeconds = mapSeconds;
-        r.stats.total += mapSeconds;
-        if (settings.summary) printSummary(r.stats, scene.options);
-        return r;
-    }
+    if (needsReflectionMaps(scene)) return renderWithReflectionMaps(scene, settings, diagnostics);
+    if (needsPreparation(scene)) return renderWithPreparedLights(scene, settings, diagnostics);
     auto start = Clock::now();
     const Options &options = scene.options;
     FrameStats stats;
