@@ -104,6 +104,20 @@ int tapsPerSide(int samples) {
 
 }  // namespace
 
+float ShadowMap::boxOcclusion(double sx, double sy, double hx, double hy, double z) const {
+    double x0 = sx - hx, x1 = sx + hx, y0 = sy - hy, y1 = sy + hy, sum = 0;
+    for (int y = int(std::floor(y0)); y < int(std::ceil(y1)); ++y) {
+        double wy = std::min(y + 1.0, y1) - std::max(double(y), y0);
+        if (y < 0 || y >= h_ || wy <= 0) continue;  // outside the map: lit
+        for (int x = int(std::floor(x0)); x < int(std::ceil(x1)); ++x) {
+            double wx = std::min(x + 1.0, x1) - std::max(double(x), x0);
+            if (x < 0 || x >= w_ || wx <= 0) continue;
+            if (depthAt(x, y) < z) sum += wx * wy;
+        }
+    }
+    return float(sum / (4 * hx * hy));
+}
+
 float ShadowMap::areaOcclusion(const Vec3 &P, Vec2 halfSize, const ShadowLookup &lk) const {
     DVec4 pc = cameraFromWorld_ * DVec4(P.x, P.y, P.z, 1.0);
     DVec4 ps = screenFromWorld_ * DVec4(P.x, P.y, P.z, 1.0);
@@ -145,8 +159,9 @@ float ShadowMap::areaOcclusion(const Vec3 &P, Vec2 halfSize, const ShadowLookup 
     if (blockers == 0) return 0;
     // The penumbra of a blocker at the mean inverse depth, as a PCF box.
     double r = inverseDepthSum / blockers - 1 / zp;
-    double least = 0.5 * std::max(lk.width, timeSampled_ ? 4.0f : 1.0f);
+    double least = 0.5 * std::max(lk.width, timeSampled_ ? 8.0f : 1.0f);
     double wx = std::max(kx * r, least), wy = std::max(ky * r, least);
+    if (wx <= 4 && wy <= 4) return boxOcclusion(sx, sy, wx, wy, z);
     int occluded = 0;
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
@@ -164,8 +179,9 @@ float ShadowMap::occlusion(const Vec3 &P, const ShadowLookup &lk) const {
     if (pc.z <= 0 || ps.w <= 0) return 0;  // behind the light: not in its map
     double sx = (ps.x / ps.w + 1) * 0.5 * w_, sy = (1 - ps.y / ps.w) * 0.5 * h_;
     float z = float(pc.z) - lk.bias;
-    float half = 0.5f * std::max(lk.width, timeSampled_ ? 4.0f : 1.0f) +
+    float half = 0.5f * std::max(lk.width, timeSampled_ ? 8.0f : 1.0f) +
                  0.5f * lk.blur * float(std::max(w_, h_));
+    if (half <= 4) return boxOcclusion(sx, sy, half, half, z);
     int n = tapsPerSide(lk.samples);
     Rng rng = tapRng(P, 0);
     int occluded = 0, taps = 0;

@@ -53,6 +53,10 @@ class ShadowMap {
     // near a point without visiting its texels.
     std::vector<std::vector<float>> minLevels_;
     float minDepth(int x0, int y0, int x1, int y1) const;
+    // The occluded fraction of a box (centre, half sizes in texels) integrated exactly over the
+    // texels it covers: small filters have no tap noise, and a time-sampled map's 4 x 4 tile
+    // of times is averaged whole.
+    float boxOcclusion(double sx, double sy, double hx, double hy, double z) const;
 };
 
 }  // namespace penumbra
