@@ -150,6 +150,10 @@ FrameResult renderWithPreparedLights(const Scene &scene, const RenderSettings &s
 
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics) {
+    // Set before the passes, so that they keep to --threads too.
+    int threads = settings.threads > 0 ? settings.threads
+                                       : int(std::max(1u, std::thread::hardware_concurrency()));
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     if (needsReflectionMaps(scene)) return renderWithReflectionMaps(scene, settings, diagnostics);
     if (needsPreparation(scene)) return renderWithPreparedLights(scene, settings, diagnostics);
     auto start = Clock::now();
@@ -158,10 +162,6 @@ FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
     stats.frame = scene.frame;
     stats.parse = scene.parseSeconds;
     stats.primitives = scene.primitives.size();
-
-    int threads = settings.threads > 0 ? settings.threads
-                                       : int(std::max(1u, std::thread::hardware_concurrency()));
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
 
     Camera camera = Camera::fromOptions(options);
     ChannelLayout layout = layoutFor(options, diagnostics);
