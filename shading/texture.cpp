@@ -79,6 +79,8 @@ bool TextureService::environment(const std::string &name, const Vec3 &R, const V
                                  const Vec3 &dRdy, int nchannels, float *out) const {
     std::string path = resolve(name);
     if (path.empty()) {
+        // A map the renderer has yet to make (another reflector's, seen from these faces).
+        if (made_.count(name)) return false;
         diagnostics_.warningOnce("env:" + name, "cannot find environment map \"" + name + "\"");
         return false;
     }

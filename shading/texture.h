@@ -23,7 +23,8 @@ namespace penumbra {
 
 class TextureService {
   public:
-    // `files` binds names to files the renderer made (reflection maps), ahead of the search.
+    // `made` binds names to files the renderer made (reflection maps), ahead of the search; an
+    // entry without a file is a map still to be made: it reads as black, without a warning.
     TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {},
                    const std::map<std::string, MadeEnvironment> &made = {});
     ~TextureService();

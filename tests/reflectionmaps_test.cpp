@@ -106,3 +106,22 @@ TEST_CASE("a glossy floor's reflection is sharp where the card touches it and bl
     float plainNear = edgeWidth(*plain.film, row(0.05f));
     CHECK(plainNear >= 3 * std::max(nearEdge, 1.0f));
 }
+
+TEST_CASE("two reflectors each get a map, and neither warns about the other's") {
+    std::string rib =
+        "Format 32 32 1\nProjection \"perspective\" \"fov\" 60\nTranslate 0 -1 5\nWorldBegin\n"
+        "LightSource \"pointlight\" 1 \"from\" [0 3 -2] \"intensity\" [10]\n"
+        "AttributeBegin\nAttribute \"reflection\" \"map\" [\"floor.env\"] \"mapsize\" [32]\n"
+        "Surface \"glossy\" \"samples\" [1] \"envname\" [\"floor.env\"]\n"
+        "Polygon \"P\" [-6 0 -6  6 0 -6  6 0 6  -6 0 6]\nAttributeEnd\n"
+        "AttributeBegin\nAttribute \"reflection\" \"map\" [\"ball.env\"] \"mapsize\" [32]\n"
+        "Surface \"glossy\" \"samples\" [1] \"envname\" [\"ball.env\"]\nTranslate 0 1 0\n"
+        "Sphere 0.5 -0.5 0.5 360\nAttributeEnd\nWorldEnd\n";
+    Diagnostics diag;
+    auto scenes = test::parseScenes(rib, &diag);
+    RenderSettings settings;
+    settings.summary = false;
+    FrameResult r = renderFrame(*scenes[0], settings, diag);
+    CHECK(r.stats.reflectionMaps == 2);
+    CHECK(diag.warningCount() == 0);
+}

@@ -86,6 +86,8 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
     for (size_t i = 0; i < scene.primitives.size(); ++i)
         if (!scene.primitives[i].attributes->reflectionMap.empty())
             reflectors[scene.primitives[i].attributes->reflectionMap].push_back(i);
+    // What the faces of one map see of the others: those made so far, black for the rest.
+    for (const auto &entry : reflectors) out.textureFiles[entry.first] = MadeEnvironment{};
     for (const auto &[name, members] : reflectors) {
         const Attributes &a = *scene.primitives[members[0]].attributes;
         const SourceLocation &where = scene.primitives[members[0]].where;
@@ -99,6 +101,7 @@ Scene prepareReflections(const Scene &scene, const RenderSettings &settings,
         Scene world = scene;
         world.makeReflectionMaps = false;
         world.hiddenReflector = name;
+        world.textureFiles = out.textureFiles;
         int size = a.reflectionMapSize;
         std::vector<std::vector<float>> faces(6);
         for (int k = 0; k < 6; ++k) {
