@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "renderer/render/automaps.h"
+#include "renderer/render/mapcache.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/ricontext.h"
 

@@ -3,10 +3,9 @@
 // are primitives of the frame and whose maps are rendered from points spread over them.
 #pragma once
 
-#include <map>
 #include <memory>
-#include <mutex>
 
+#include "renderer/render/mapcache.h"
 #include "renderer/render/renderer.h"
 #include "renderer/scene/scene.h"
 #include "shading/shadowmap.h"
@@ -36,29 +35,6 @@ struct DepthView {
     // Jittered texel samples: edges fall anywhere within a texel, not on texel boundaries, so
     // filtering over texels averages their position instead of rounding it.
     bool jitter = false;
-};
-
-// Depth maps kept across the frames of a sequence, keyed by the view and by what the view sees,
-// so a map is rendered again only when something it sees moved or changed. Only the maps the
-// last frame used are kept, so a long sequence does not accumulate them.
-class MapCache {
-  public:
-    // A map whose key matches and whose numbers (`print`) agree within a tolerance;
-    // `earlierFrame` says whether an earlier frame made it (else a pass of this frame did).
-    std::shared_ptr<const ShadowMap> find(uint64_t key, const std::vector<float> &print,
-                                          bool *earlierFrame);
-    void insert(uint64_t key, std::vector<float> print, std::shared_ptr<const ShadowMap> map);
-    // Call between frames: maps the finished frame did not use are dropped.
-    void nextFrame();
-
-  private:
-    struct Entry {
-        uint64_t key;
-        std::vector<float> print;
-        std::shared_ptr<const ShadowMap> map;
-    };
-    std::mutex mutex_;
-    std::vector<Entry> previous_, current_;
 };
 
 // Where a depth map came from: rendered now, reused from an earlier frame, or shared with an
