@@ -118,6 +118,21 @@ float ShadowMap::boxOcclusion(double sx, double sy, double hx, double hy, double
     return float(sum / (4 * hx * hy));
 }
 
+float ShadowMap::boxOcclusion(double sx, double sy, double hx, double hy, double z, int n,
+                              Rng &rng) const {
+    // Small boxes exactly; larger ones by n x n stratified taps (outside the map: lit).
+    if (hx <= 4 && hy <= 4) return boxOcclusion(sx, sy, hx, hy, z);
+    int occluded = 0;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            int x = int(std::floor(sx + hx * (2 * (i + rng.uniform()) / n - 1)));
+            int y = int(std::floor(sy + hy * (2 * (j + rng.uniform()) / n - 1)));
+            if (x < 0 || y < 0 || x >= w_ || y >= h_) continue;
+            occluded += depthAt(x, y) < z;
+        }
+    return float(occluded) / float(n * n);
+}
+
 float ShadowMap::areaOcclusion(const Vec3 &P, Vec2 halfSize, const ShadowLookup &lk) const {
     DVec4 pc = cameraFromWorld_ * DVec4(P.x, P.y, P.z, 1.0);
     DVec4 ps = screenFromWorld_ * DVec4(P.x, P.y, P.z, 1.0);
@@ -161,16 +176,7 @@ float ShadowMap::areaOcclusion(const Vec3 &P, Vec2 halfSize, const ShadowLookup 
     double r = inverseDepthSum / blockers - 1 / zp;
     double least = 0.5 * std::max(lk.width, timeSampled_ ? 8.0f : 1.0f);
     double wx = std::max(kx * r, least), wy = std::max(ky * r, least);
-    if (wx <= 4 && wy <= 4) return boxOcclusion(sx, sy, wx, wy, z);
-    int occluded = 0;
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            int x = int(std::floor(sx + wx * (2 * (i + rng.uniform()) / n - 1)));
-            int y = int(std::floor(sy + wy * (2 * (j + rng.uniform()) / n - 1)));
-            if (x < 0 || y < 0 || x >= w_ || y >= h_) continue;
-            occluded += depthAt(x, y) < z;
-        }
-    return float(occluded) / float(n * n);
+    return boxOcclusion(sx, sy, wx, wy, z, n, rng);
 }
 
 float ShadowMap::occlusion(const Vec3 &P, const ShadowLookup &lk) const {
@@ -181,20 +187,8 @@ float ShadowMap::occlusion(const Vec3 &P, const ShadowLookup &lk) const {
     float z = float(pc.z) - lk.bias;
     float half = 0.5f * std::max(lk.width, timeSampled_ ? 8.0f : 1.0f) +
                  0.5f * lk.blur * float(std::max(w_, h_));
-    if (half <= 4) return boxOcclusion(sx, sy, half, half, z);
-    int n = tapsPerSide(lk.samples);
     Rng rng = tapRng(P, 0);
-    int occluded = 0, taps = 0;
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            double tx = sx + half * (2 * (i + rng.uniform()) / n - 1);
-            double ty = sy + half * (2 * (j + rng.uniform()) / n - 1);
-            int x = int(std::floor(tx)), y = int(std::floor(ty));
-            ++taps;
-            if (x < 0 || y < 0 || x >= w_ || y >= h_) continue;  // outside the map: lit
-            occluded += depthAt(x, y) < z;
-        }
-    return float(occluded) / float(taps);
+    return boxOcclusion(sx, sy, half, half, z, tapsPerSide(lk.samples), rng);
 }
 
 }  // namespace penumbra

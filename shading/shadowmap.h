@@ -10,6 +10,8 @@
 
 namespace penumbra {
 
+class Rng;
+
 struct ShadowLookup {
     int samples = 16;     // stratified taps
     float blur = 0;       // extra filter width, as a fraction of the map
@@ -38,7 +40,6 @@ class ShadowMap {
     // A map of a moving scene holds one sample per texel, each at its own time (a 4 x 4 tile of
     // texels covers the shutter); lookups filter over 4 texels at least, to average the times.
     void setTimeSampled(bool t) { timeSampled_ = t; }
-    bool timeSampled() const { return timeSampled_; }
     int width() const { return w_; }
     int height() const { return h_; }
 
@@ -57,6 +58,8 @@ class ShadowMap {
     // texels it covers: small filters have no tap noise, and a time-sampled map's 4 x 4 tile
     // of times is averaged whole.
     float boxOcclusion(double sx, double sy, double hx, double hy, double z) const;
+    // The same for any box: exactly when small, else by n x n stratified taps from `rng`.
+    float boxOcclusion(double sx, double sy, double hx, double hy, double z, int n, Rng &rng) const;
 };
 
 }  // namespace penumbra

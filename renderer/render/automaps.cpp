@@ -127,18 +127,13 @@ ViewPrint viewPrint(const Scene &scene, const DepthView &view, const WorldPoints
 
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
-                                                Diagnostics &diagnostics, MapSource *source,
-                                                const WorldPoints *points) {
-    WorldPoints own;
-    if (!points) {
-        own = sceneWorldPoints(scene);
-        points = &own;
-    }
+                                                Diagnostics &diagnostics, const WorldPoints &points,
+                                                MapSource *source) {
     const Options &o = scene.options;
     ViewPrint print;
     if (source) *source = MapSource::Rendered;
     if (settings.mapCache) {
-        print = viewPrint(scene, view, *points);
+        print = viewPrint(scene, view, points);
         bool earlier = false;
         if (auto map = settings.mapCache->find(print.key, print.values, &earlier)) {
             if (source) *source = earlier ? MapSource::Reused : MapSource::Shared;
@@ -167,7 +162,7 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     // Time-sampled depth only when something moves: a still scene pays nothing for its shutter.
     bool moving = false;
     for (size_t i = 0; i < scene.primitives.size() && o.motionBlur() && !moving; ++i)
-        moving = movesInWorld(scene.primitives[i], (*points)[i]);
+        moving = movesInWorld(scene.primitives[i], points[i]);
     if (!moving) d.shutterOpen = d.shutterClose = 0;
     d.jitter = view.jitter || moving;
     d.tiledTime = moving;
@@ -274,7 +269,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         float cone = light.params.getFloat("coneangle", radians(30));
         view.lightFromWorld = lookAt(from, to);
         view.fov = std::clamp(2 * cone * 180 / Pi * 1.1f, 5.0f, 170.0f);
-        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
+        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
         tally.count(cached);
     } else if (kind == "distant") {
         // An orthographic view along the light over the whole scene, its eye outside it.
@@ -286,7 +281,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         view.perspective = false;
         view.lightFromWorld = lookAt(centre - dir * (2 * radius), centre);
         view.halfWidth = radius * 1.01f;
-        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
+        maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
         tally.count(cached);
     } else if (kind == "point") {
         // Six 90-degree faces (px nx py ny pz nz), a little wider so that their seams overlap.
@@ -294,7 +289,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         for (const Vec3 &a : axes) {
             view.lightFromWorld = lookAt(from, from + a);
             view.fov = 92;
-            maps.push_back(renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
+            maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
             tally.count(cached);
         }
     }
@@ -365,7 +360,7 @@ std::shared_ptr<LightShader> buildAreaLight(const Scene &scene, int index,
                 view.fov = 2 * std::atan(std::min(tangent * 1.05f, 3.7320508f)) * 180 / Pi;
                 MapSource cached = MapSource::Rendered;
                 shadows.maps.push_back(
-                    renderDepthMap(scene, view, settings, diagnostics, &cached, &points));
+                    renderDepthMap(scene, view, settings, diagnostics, points, &cached));
                 tally.count(cached);
                 // The stratum's half extent along the map's axes, from its corners.
                 Box extent;

@@ -41,14 +41,14 @@ struct DepthView {
 // earlier pass of this frame (a reflection map's faces and the frame use the same lights).
 enum class MapSource { Rendered, Reused, Shared };
 
-// Renders the depth map of a view by the same pipeline: one sample per pixel, the view's depth
-// filter. With the shutter open, each texel's sample has its own time, so a
-// moving blocker leaves a time-averaged shadow instead of one position of it.
+// Renders the depth map of a view by the same pipeline (`points`: the scene's
+// sceneWorldPoints): one sample per pixel, the view's depth filter. With the shutter open, each
+// texel's sample has its own time, so a moving blocker leaves a time-averaged shadow instead of one
+// position of it.
 std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthView &view,
                                                 const RenderSettings &settings,
-                                                Diagnostics &diagnostics,
-                                                MapSource *source = nullptr,
-                                                const WorldPoints *points = nullptr);
+                                                Diagnostics &diagnostics, const WorldPoints &points,
+                                                MapSource *source = nullptr);
 
 // The scene with every light built: automatic maps rendered and area lights given their
 // emitters. `stats` gets one entry per light with the maps rendered (or reused) and their time.
