@@ -69,6 +69,14 @@ target_link_libraries(penumbra_core PUBLIC penumbra_hider PkgConfig::OIIO TBB::t
 set_target_properties(penumbra_core PROPERTIES EXPORT_NAME renderer)
 add_library(Penumbra::renderer ALIAS penumbra_core)
 
+# The RI state machine: RIB requests in, typed frame descriptions (Scene) out. Its own target,
+# so the renderer cannot reach back into it.
+file(GLOB PENUMBRA_RI_SOURCES CONFIGURE_DEPENDS renderer/ri/*.cpp)
+add_library(penumbra_ri STATIC ${PENUMBRA_RI_SOURCES})
+target_link_libraries(penumbra_ri PUBLIC penumbra_core)
+set_target_properties(penumbra_ri PROPERTIES EXPORT_NAME ri)
+add_library(Penumbra::ri ALIAS penumbra_ri)
+
 # The git commit for --version and image metadata, refreshed at every build.
 add_custom_target(penumbra_gitversion
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_CURRENT_SOURCE_DIR}
@@ -76,7 +84,7 @@ add_custom_target(penumbra_gitversion
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/gitversion.h)
 
 add_executable(penumbra renderer/cli/main.cpp renderer/cli/compare.cpp)
-target_link_libraries(penumbra PRIVATE penumbra_core)
+target_link_libraries(penumbra PRIVATE penumbra_ri)
 target_include_directories(penumbra PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(penumbra penumbra_gitversion)
 
@@ -85,7 +93,7 @@ add_dependencies(penumbra penumbra_gitversion)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS penumbra_hider penumbra_core EXPORT PenumbraTargets
+install(TARGETS penumbra_hider penumbra_core penumbra_ri EXPORT PenumbraTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY renderer shading DESTINATION include/penumbra FILES_MATCHING PATTERN "*.h")
 install(EXPORT PenumbraTargets NAMESPACE Penumbra::
@@ -104,7 +112,7 @@ if(BUILD_TESTING)
   find_package(Catch2 REQUIRED)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   add_executable(penumbra_tests tests/main.cpp ${TEST_SOURCES})
-  target_link_libraries(penumbra_tests PRIVATE penumbra_core Catch2::Catch2)
+  target_link_libraries(penumbra_tests PRIVATE penumbra_ri Catch2::Catch2)
   target_compile_definitions(penumbra_tests PRIVATE
     PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PENUMBRA_BINARY="$<TARGET_FILE:penumbra>")
@@ -174,7 +182,7 @@ endif()
 
 if(PENUMBRA_FUZZ)
   add_executable(penumbra_fuzz tests/fuzz/rib_fuzzer.cpp)
-  target_link_libraries(penumbra_fuzz PRIVATE penumbra_core)
+  target_link_libraries(penumbra_fuzz PRIVATE penumbra_ri)
   target_link_options(penumbra_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
 

@@ -61,28 +61,36 @@ TEST_CASE("a good file renders with exit 0 and writes its display") {
     CHECK(json.find("\"memory_peak_bytes\"") != std::string::npos);
 }
 
-TEST_CASE("bad input: exit 1, a FILE:LINE error, and no image left behind") {
+TEST_CASE("bad input: exit 1, a FILE:LINE error; the frame before it is kept, the broken one "
+          "writes nothing, and --validate-first writes neither") {
     const std::pair<std::string, std::string> cases[] = {
-        {"WorldBegin\n\"unterminated", "in.rib:8: error"},
-        {"WorldBegin\nColor [1 0 0\nWorldEnd", "in.rib:8: error"},
-        {"WorldBegin\nSphere 1 -1 1 nan\nWorldEnd", "in.rib:8: error"},
+        {"WorldBegin\n\"unterminated", "in.rib:11: error"},
+        {"WorldBegin\nColor [1 0 0\nWorldEnd", "in.rib:11: error"},
+        {"WorldBegin\nSphere 1 -1 1 nan\nWorldEnd", "in.rib:11: error"},
         {"WorldBegin\nPolygon \"P\" [0 0 0 1 0 0 0 1 0] \"Cs\" [1 0 0 1 0 0]\nWorldEnd",
-         "in.rib:8: error"},
-        {"WorldBegin\nAttributeBegin\nWorldEnd", "in.rib:9: error"},
-        {"WorldBegin\nReadArchive \"missing.rib\"\nWorldEnd", "in.rib:8: error"},
-        {"WorldBegin\nSurface \"plastic\" \"Kd\"\nWorldEnd", "in.rib:8: error"},
-        {"WorldBegin\n\x01\x02\x03\nWorldEnd", "in.rib:8: error"},
-        {"Format -4 10 1\nWorldBegin\nWorldEnd", "in.rib:7: error"},
+         "in.rib:11: error"},
+        {"WorldBegin\nAttributeBegin\nWorldEnd", "in.rib:12: error"},
+        {"WorldBegin\nReadArchive \"missing.rib\"\nWorldEnd", "in.rib:11: error"},
+        {"WorldBegin\nSurface \"plastic\" \"Kd\"\nWorldEnd", "in.rib:11: error"},
+        {"WorldBegin\n\x01\x02\x03\nWorldEnd", "in.rib:11: error"},
+        {"Format -4 10 1\nWorldBegin\nWorldEnd", "in.rib:10: error"},
     };
     for (const auto &[tail, expect] : cases) {
         INFO(tail);
-        fs::remove(scratch() / "out.tif");
-        // The broken request follows a complete frame: that frame must not be written either.
-        std::string rib = good.substr(0, good.find("WorldBegin")) + "WorldBegin\nWorldEnd\n" + tail;
-        Run r = run("in.rib", rib);
-        CHECK(r.status == 1);
-        CHECK(r.err.find(expect) != std::string::npos);
-        CHECK_FALSE(fs::exists(scratch() / "out.tif"));
+        // A complete frame to first.tif, then the broken one to out.tif.
+        std::string rib = good.substr(0, good.find("WorldBegin")) +
+                          "FrameBegin 1\nDisplay \"first.tif\" \"file\" \"rgba\"\n"
+                          "WorldBegin\nWorldEnd\nFrameEnd\n" +
+                          tail;
+        for (bool validateFirst : {false, true}) {
+            fs::remove(scratch() / "out.tif");
+            fs::remove(scratch() / "first.tif");
+            Run r = run(validateFirst ? "--validate-first in.rib" : "in.rib", rib);
+            CHECK(r.status == 1);
+            CHECK(r.err.find(expect) != std::string::npos);
+            CHECK_FALSE(fs::exists(scratch() / "out.tif"));
+            CHECK(fs::exists(scratch() / "first.tif") == !validateFirst);
+        }
     }
 }
 
@@ -146,7 +154,7 @@ TEST_CASE("the -o file takes the format its extension names, and numbers a seque
     fs::remove(dir / "s.png");
     Run plain = run("--quiet -o s.png in.rib", twoFrames);
     CHECK(plain.status == 1);
-    CHECK(plain.err.find("names one file for 2 frames") != std::string::npos);
+    CHECK(plain.err.find("names one file for several frames") != std::string::npos);
     CHECK(!fs::exists(dir / "s.png"));
     CHECK(run("--quiet -o s.###.png in.rib", twoFrames).status == 0);
     CHECK(formatOf(dir / "s.007.png") == "png");

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "helpers.h"
-#include "renderer/scene/framelist.h"
+#include "renderer/ri/framelist.h"
 
 using namespace penumbra;
 

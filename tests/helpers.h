@@ -14,7 +14,7 @@
 
 #include "renderer/film/film.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 
 namespace penumbra::test {
 

@@ -57,11 +57,11 @@ TEST_CASE("a view places the world-space primitives in its camera, lights stay i
         &quiet);
     const Scene &s = *scenes[0];
     Mat4 cam = glm::translate(Mat4(1.0), glm::dvec3(1, 0, 3));
-    ViewPrimitive v = placeInView(s.primitives[0], TransformKeys::fromKeys({0.0f}, {cam}));
+    ViewPrimitive v = placeInView(s.primitives[0], TransformKeys::fromKeys({0.0f}, {cam}), 0, 0);
     Vec3 centre = transformPoint(v.cameraFromObject[0], Vec3(0.0f));
     CHECK(glm::length(centre - Vec3(1, 0, 3)) < 1e-5f);
     // The frame camera's view of it is 5 units ahead.
-    ViewPrimitive f = placeInView(s.primitives[0], s.options.cameraFromWorld);
+    ViewPrimitive f = placeInView(s.primitives[0], s.options.cameraFromWorld, 0, 0);
     CHECK(glm::length(transformPoint(f.cameraFromObject[0], Vec3(0.0f)) - Vec3(0, 0, 5)) < 1e-5f);
     // The light is where the world has it, whatever the camera: L from the origin is (0, 2, 0).
     test::BuiltLights lights = test::buildLights(scenes, quiet);

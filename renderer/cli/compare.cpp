@@ -14,7 +14,7 @@
 #include "renderer/compare/metrics.h"
 #include "renderer/raytrace/geometrycache.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 
 namespace penumbra {
 

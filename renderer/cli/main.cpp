@@ -4,10 +4,13 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,7 +21,7 @@
 #include "renderer/raytrace/geometrycache.h"
 #include "renderer/render/mapcache.h"
 #include "renderer/render/renderer.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/framestream.h"
 
 using namespace penumbra;
 
@@ -35,9 +38,40 @@ const char *usage =
     "  --hider H         raytrace or hidden: overrides the RIB's Hider in every frame\n"
     "  --stats FILE      write per-frame statistics as JSON ('-': standard output)\n"
     "  --frames LIST     only these FrameBegin numbers: 12, 10-20, 1-100x5, or a comma list\n"
+    "                    (several FILEs are one sequence)\n"
+    "  --resume          leave alone every frame whose images were all finished by Penumbra\n"
+    "                    from the same RIB and settings; render the others\n"
+    "  --validate-first  parse all the input before rendering; bad input anywhere renders\n"
+    "                    nothing (otherwise frames render while the next ones parse)\n"
     "  --quiet           no progress, summaries or warnings on stderr\n"
     "  --help            this text\n"
     "  --version         the version\n";
+
+// Every display of the frame was written by Penumbra from the same RIB and settings.
+bool frameFinished(const Scene &scene, const RenderSettings &settings) {
+    if (scene.options.displays.empty()) return false;
+    std::string fingerprint = frameFingerprint(scene, settings);
+    for (size_t d = 0; d < scene.options.displays.size(); ++d)
+        if (readFingerprint(frameDisplay(scene.options, scene.frame, d, settings).name) !=
+            fingerprint)
+            return false;
+    return true;
+}
+
+bool writeStats(const std::string &file, const std::vector<FrameStats> &frames,
+                const SequenceStats &sequence) {
+    if (file == "-") {
+        std::cout << statsJson(frames, &sequence) << std::flush;
+    } else if (!file.empty()) {
+        std::ofstream out(file);
+        out << statsJson(frames, &sequence);
+        if (!out) {
+            std::fprintf(stderr, "penumbra: error: cannot write --stats file %s\n", file.c_str());
+            return false;
+        }
+    }
+    return true;
+}
 
 bool parseInt(const char *s, long long *out) {
     char *end = nullptr;
@@ -60,7 +94,7 @@ int main(int argc, char **argv) {
     std::vector<std::string> files;
     std::string statsFile;
     std::optional<FrameList> frameList;
-    bool quiet = false;
+    bool quiet = false, resume = false, validateFirst = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         auto value = [&](const char *what) -> const char * {
@@ -111,6 +145,10 @@ int main(int argc, char **argv) {
                 std::fprintf(stderr, "penumbra: --frames %s\n", e.what());
                 return 2;
             }
+        } else if (a == "--resume") {
+            resume = true;
+        } else if (a == "--validate-first") {
+            validateFirst = true;
         } else if (a == "--quiet" || a == "-q") {
             quiet = true;
         } else if (a.size() > 1 && a[0] == '-') {
@@ -151,79 +189,90 @@ int main(int argc, char **argv) {
 
     Diagnostics diagnostics(&std::cerr);
     diagnostics.setQuiet(quiet);
-    std::vector<Job> jobs;
-    try {
-        for (const std::string &file : files) {
-            RiContext ri(diagnostics, [&](Job job) { jobs.push_back(std::move(job)); });
-            ri.selectFrames(frameList);
-            ri.parseFile(file);  // "-" streams standard input
-            ri.finish({file == "-" ? "<stdin>" : file, 0});
-        }
-    } catch (const RibError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "penumbra: error: %s\n", e.what());
-        return 1;
-    }
-
-    // -o names one file: several frames need a frame field, or each would overwrite the last.
-    if (!settings.outputOverride.empty() && !hasFrameField(settings.outputOverride)) {
-        size_t frameJobs = 0;
-        for (const Job &job : jobs) frameJobs += job.scene != nullptr;
-        if (frameJobs > 1) {
-            std::fprintf(stderr,
-                         "penumbra: error: -o %s names one file for %zu frames; put the frame "
-                         "number in it as # (e.g. out.####.exr) or %%04d\n",
-                         settings.outputOverride.c_str(), frameJobs);
-            return 1;
-        }
-    }
-    // Every frame's displays can be written: found before the first frame renders.
-    try {
-        for (const Job &job : jobs)
-            if (job.scene)
-                for (size_t d = 0; d < job.scene->options.displays.size(); ++d)
-                    checkDisplayWritable(
-                        frameDisplay(job.scene->options, job.scene->frame, d, settings));
-    } catch (const RibError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        return 1;
-    }
+    auto started = std::chrono::steady_clock::now();
+    // Frames render as they are parsed, the next one parsing meanwhile (renderer/ri).
+    FrameStreamSettings input;
+    input.files = files;
+    input.frames = frameList;
+    input.validateFirst = validateFirst;
     std::vector<FrameStats> frames;
+    SequenceStats sequence;
+    sequence.inputs = int(files.size());
     MapCache maps;  // automatic shadow maps, reused by the next frame when nothing they see moved
     settings.mapCache = &maps;
     GeometryCache geometry;  // static ray-tracing geometry, reused by the next frame
     settings.geometryCache = &geometry;
+    // The sequence's length for the progress bar: what --frames names, or one frame per file.
+    long long count = frameList ? frameList->count() : files.size() > 1 ? (long long)files.size() : -1;
+    int index = 0;
+    double renderSeconds = 0;
+    std::set<int> found;
     try {
-        for (Job &job : jobs) {
-            if (job.make) job.make();
-            if (job.scene) {
-                if (job.scene->options.displays.empty())
-                    diagnostics.warningOnce("nodisplay", "frame " +
-                                                             std::to_string(job.scene->frame) +
-                                                             " has no Display; nothing is written");
-                frames.push_back(renderFrame(*job.scene, settings, diagnostics).stats);
-                maps.nextFrame();
-                geometry.nextFrame();
+        FrameStream stream(input, diagnostics);
+        while (std::optional<Job> job = stream.next()) {
+            if (job->make) {
+                // --resume: a texture already made is left as it is.
+                std::error_code ec;
+                if (!resume || job->makes.empty() || !std::filesystem::exists(job->makes, ec))
+                    job->make();
+                continue;
             }
+            const Scene &scene = *job->scene;
+            // -o names one file: several frames need a frame field, or each would overwrite
+            // the last. Found before the first frame renders (the reader looks one frame ahead).
+            if (index == 0 && !settings.outputOverride.empty() &&
+                !hasFrameField(settings.outputOverride) && stream.moreFrames()) {
+                std::fprintf(stderr,
+                             "penumbra: error: -o %s names one file for several frames; put the "
+                             "frame number in it as # (e.g. out.####.exr) or %%04d\n",
+                             settings.outputOverride.c_str());
+                return 1;
+            }
+            ++index;
+            settings.sequence.index = index;
+            settings.sequence.count = count >= index ? count : -1;
+            settings.sequence.secondsPerFrame =
+                frames.empty() ? 0 : renderSeconds / double(frames.size());
+            for (size_t d = 0; d < scene.options.displays.size(); ++d)
+                checkDisplayWritable(frameDisplay(scene.options, scene.frame, d, settings));
+            if (resume && frameFinished(scene, settings)) {
+                sequence.resumed.push_back(scene.frame);
+                if (settings.summary)
+                    std::fprintf(stderr, "penumbra: frame %d: finished before; left as it is\n",
+                                 scene.frame);
+                continue;
+            }
+            if (scene.options.displays.empty())
+                diagnostics.warningOnce("nodisplay", "frame " + std::to_string(scene.frame) +
+                                                         " has no Display; nothing is written");
+            frames.push_back(renderFrame(scene, settings, diagnostics).stats);
+            renderSeconds += frames.back().total;
+            job.reset();  // the frame's scene is freed before the next one is taken
+            maps.nextFrame();
+            geometry.nextFrame();
         }
+        found.insert(stream.framesFound().begin(), stream.framesFound().end());
+        sequence.skipped = stream.framesSkipped();
     } catch (const RibError &e) {
-        std::fprintf(stderr, "%s\n", e.what());  // e.g. a light's map that is not a shadow map
+        std::fprintf(stderr, "%s\n", e.what());
         return 1;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "penumbra: error: %s\n", e.what());
         return 1;
     }
-    if (statsFile == "-") {
-        std::cout << statsJson(frames) << std::flush;
-    } else if (!statsFile.empty()) {
-        std::ofstream out(statsFile);
-        out << statsJson(frames);
-        if (!out) {
-            std::fprintf(stderr, "penumbra: error: cannot write --stats file %s\n",
-                         statsFile.c_str());
-            return 1;
+    sequence.wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    sequence.memoryPeakBytes = peakResidentBytes();
+    if (!writeStats(statsFile, frames, sequence)) return 1;
+    if (frameList) {
+        std::vector<int> missing = frameList->missing([&](int f) { return found.count(f) > 0; }, 11);
+        if (!missing.empty()) {
+            std::string list;
+            for (size_t i = 0; i < std::min<size_t>(missing.size(), 10); ++i)
+                list += (i ? ", " : "") + std::to_string(missing[i]);
+            if (missing.size() > 10) list += ", ...";
+            std::fprintf(stderr, "penumbra: --frames: no input file holds frame %s\n", list.c_str());
+            return 2;
         }
     }
     return 0;

@@ -212,12 +212,14 @@ void writeImage(const std::string &name, const std::string &format, const std::s
     spec.attribute("penumbra:shutter", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), shutter);
     spec.attribute("penumbra:hider", meta.hider);
     if (!meta.commit.empty()) spec.attribute("penumbra:commit", meta.commit);
+    if (!meta.fingerprint.empty()) spec.attribute("penumbra:fingerprint", meta.fingerprint);
     // The same in words, for formats that keep no attributes of their own (TIFF).
     std::ostringstream about;
     about << "Penumbra " PENUMBRA_VERSION << (meta.commit.empty() ? "" : " " + meta.commit)
           << ": frame " << meta.frame << ", PixelSamples " << options.pixelSamplesX << " "
           << options.pixelSamplesY << ", Shutter " << options.shutterOpen << " "
           << options.shutterClose << ", seed " << meta.seed << ", hider " << meta.hider;
+    if (!meta.fingerprint.empty()) about << ", fingerprint " << meta.fingerprint;
     spec.attribute("ImageDescription", about.str());
 
     std::vector<float> pixels(size_t(w) * h * nch);
@@ -273,6 +275,7 @@ void writeDeepImage(const std::string &name, const std::string &compression, con
     spec.attribute("worldtocamera", OIIO::TypeMatrix, wc.data());
     spec.attribute("worldtoscreen", OIIO::TypeMatrix, ws.data());
     spec.attribute("penumbra:frame", meta.frame);
+    if (!meta.fingerprint.empty()) spec.attribute("penumbra:fingerprint", meta.fingerprint);
     OIIO::DeepData deep;
     deep.init(spec);
     float share = 1.0f / float(film.samplesPerPixel());
@@ -352,6 +355,29 @@ void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
         writeImage(first.name, format, first.compression, channels, film, options, meta,
                    first.where);
     }
+}
+
+}  // namespace penumbra
+
+namespace penumbra {
+
+std::string readFingerprint(const std::string &name) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(name, ec)) return "";
+    auto in = OIIO::ImageInput::open(name);
+    if (!in) {
+        (void)OIIO::geterror();  // a file we did not write: not finished, so rendered again
+        return "";
+    }
+    const OIIO::ImageSpec &spec = in->spec();
+    std::string fingerprint = spec.get_string_attribute("penumbra:fingerprint");
+    if (fingerprint.empty()) {
+        std::string about = spec.get_string_attribute("ImageDescription");
+        size_t at = about.find("fingerprint ");
+        if (at != std::string::npos) fingerprint = about.substr(at + 12, 16);
+    }
+    in->close();
+    return fingerprint;
 }
 
 }  // namespace penumbra

@@ -18,7 +18,12 @@ struct FrameMetadata {
     int frame = 0;
     uint64_t seed = 0;
     std::string hider = "hidden", commit;
+    std::string fingerprint;  // frameFingerprint: what the pixels follow from
 };
+
+// The fingerprint a finished image was written with ("penumbra:fingerprint", or its words in
+// the ImageDescription for TIFF), or "" when the file is missing, unreadable or has none.
+std::string readFingerprint(const std::string &name);
 
 // Channel names a Display mode asks for ("rgba", "z", "N", "float myval", ...).
 std::vector<std::string> displayChannels(const std::string &mode);

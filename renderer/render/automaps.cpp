@@ -31,16 +31,18 @@ Mat4 lookAt(const Vec3 &from, const Vec3 &to) {
     return m;
 }
 
-// World-space points spread over a primitive at every motion key: enough to bound it.
-std::vector<Vec3> worldSamples(const Primitive &p) {
+// World-space points spread over a primitive at every key the shutter sees: enough to bound it.
+std::vector<Vec3> worldSamples(const Primitive &p, float shutterOpen, float shutterClose) {
     constexpr int n = 5;  // samplesPerKey = n * n
     Vec2 uv[n * n];
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) uv[j * n + i] = Vec2(i / float(n - 1), j / float(n - 1));
     std::vector<Vec3> out;
     Vec3 P[n * n];
-    for (int key = 0; key < int(p.times.size()); ++key) {
-        p.worldPositions(key, n * n, uv, P);
+    for (float t : shutterKeys(p.times, shutterOpen, shutterClose)) {
+        p.objectPositions(t, n * n, uv, P);
+        Mat4 worldFromObject = p.worldFromObjectAt(t);
+        for (Vec3 &q : P) q = transformPoint(worldFromObject, q);
         out.insert(out.end(), P, P + n * n);
     }
     return out;
@@ -48,8 +50,10 @@ std::vector<Vec3> worldSamples(const Primitive &p) {
 
 WorldPoints sceneWorldPoints(const Scene &scene) {
     WorldPoints points(scene.primitives.size());
-    tbb::parallel_for(size_t(0), points.size(),
-                      [&](size_t i) { points[i] = worldSamples(scene.primitives[i]); });
+    const Options &o = scene.options;
+    tbb::parallel_for(size_t(0), points.size(), [&](size_t i) {
+        points[i] = worldSamples(scene.primitives[i], o.shutterOpen, o.shutterClose);
+    });
     return points;
 }
 
@@ -92,7 +96,9 @@ ViewPrint viewPrint(const Scene &scene, const DepthView &view, const WorldPoints
     f.key = hashValues(uint64_t(view.size), view.perspective, uint64_t(view.depthFilter),
                        uint64_t(int64_t(view.excludeAreaLight)));
     f.key = hashValues(f.key, view.jitter);
-    f.values = {view.fov, view.halfWidth, scene.options.shutterOpen, scene.options.shutterClose};
+    // The shutter enters through the positions it sees (and the times of moving ones), so a
+    // still scene's map holds from frame to frame whatever the frames' shutter times.
+    f.values = {view.fov, view.halfWidth};
     for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r) f.values.push_back(float(view.lightFromWorld[c][r]));
     for (size_t i = 0; i < scene.primitives.size(); ++i) {
@@ -102,9 +108,14 @@ ViewPrint viewPrint(const Scene &scene, const DepthView &view, const WorldPoints
         Bounds3f b;
         for (const Vec3 &q : pts) b.extend(transformPoint(view.lightFromWorld, q));
         if (!touchesView(b, view)) continue;
-        f.key = hashValues(f.key, uint64_t(p.times.size()));
+        size_t keys = pts.size() / samplesPerKey;
+        f.key = hashValues(f.key, uint64_t(keys));
         f.values.push_back(p.attributes->opacity.x);
-        f.values.insert(f.values.end(), p.times.begin(), p.times.end());
+        if (keys > 1) {
+            std::vector<float> t =
+                shutterKeys(p.times, scene.options.shutterOpen, scene.options.shutterClose);
+            f.values.insert(f.values.end(), t.begin(), t.end());
+        }
         for (const Vec3 &q : pts) f.values.insert(f.values.end(), {q.x, q.y, q.z});
     }
     f.key = hashValues(f.key, f.values.size());
@@ -152,7 +163,7 @@ std::shared_ptr<const ShadowMap> renderDepthMap(const Scene &scene, const DepthV
     bool moving = false;
     for (size_t i = 0; i < scene.primitives.size() && o.motionBlur() && !moving; ++i)
         moving = movesInWorld(scene.primitives[i], points[i]);
-    if (!moving) d.shutterOpen = d.shutterClose = 0;
+    if (!moving) d.shutterClose = d.shutterOpen;  // the scene as it stands at the open
     d.jitter = view.jitter || moving;
     d.tiledTime = moving;
     d.filter = {"box", 1, 1};

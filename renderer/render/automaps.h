@@ -14,8 +14,8 @@ namespace penumbra {
 // Camera-from-world of a camera at `from` looking at `to` (RenderMan: +z ahead, +y up).
 Mat4 lookAt(const Vec3 &from, const Vec3 &to);
 
-// World-space points spread over a primitive (5 x 5 per motion key): enough to bound it.
-std::vector<Vec3> worldSamples(const Primitive &p);
+// World-space points spread over a primitive (5 x 5 per key the shutter sees: shutterKeys).
+std::vector<Vec3> worldSamples(const Primitive &p, float shutterOpen, float shutterClose);
 // worldSamples of every primitive of a scene, computed once for all the maps of a frame.
 using WorldPoints = std::vector<std::vector<Vec3>>;
 WorldPoints sceneWorldPoints(const Scene &scene);

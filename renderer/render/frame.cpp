@@ -126,7 +126,8 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
         const Attributes &a = *p.attributes;
         if (!pass.hiddenReflector.empty() && a.reflectionMap == pass.hiddenReflector) continue;
         if (pass.excludeAreaLight >= 0 && a.areaLight == pass.excludeAreaLight) continue;
-        primitives.push_back(placeInView(p, camera.cameraFromWorld));
+        primitives.push_back(
+            placeInView(p, camera.cameraFromWorld, options.shutterOpen, options.shutterClose));
     }
     sampling = sampleSettings(options, camera, settings.seed, scene.frame, diagnostics);
     if (pass.writeDisplays)
@@ -157,6 +158,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     FrameStats stats;
     stats.frame = scene.frame;
     stats.parse = scene.parseSeconds;
+    stats.shapesReused = scene.shapesReused;
     stats.primitives = frame.primitives.size();
     bool motion = options.motionBlur();
     stats.cameraMotion = motion && frame.camera.cameraFromWorld.isMoving();
@@ -214,9 +216,22 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                     double el = seconds(frameStart, Clock::now());
                     double eta = done > 0 ? el * (bucketCount - done) / done : 0;
                     int width = 30, filled = width * done / std::max(1, bucketCount);
-                    std::fprintf(stderr, "\r[%-*s] %d/%d buckets  %.1fs elapsed  %.1fs left ",
-                                 width, std::string(size_t(filled), '#').c_str(), done, bucketCount,
-                                 el, eta);
+                    const SequencePosition &seq = settings.sequence;
+                    char frameOf[48], left[64];
+                    int n = std::snprintf(frameOf, sizeof frameOf, "frame %d", seq.index);
+                    if (seq.count > 0)
+                        std::snprintf(frameOf + n, sizeof frameOf - size_t(n), "/%lld", seq.count);
+                    n = std::snprintf(left, sizeof left, "%.1fs left", eta);
+                    if (seq.count > seq.index) {
+                        // The frames after this one, at the pace so far (this frame's if first).
+                        double per = seq.secondsPerFrame > 0 ? seq.secondsPerFrame : el + eta;
+                        double rest = eta + per * double(seq.count - seq.index);
+                        std::snprintf(left + n, sizeof left - size_t(n), ", sequence %.0fs left",
+                                      rest);
+                    }
+                    std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ",
+                                 frameOf, width, std::string(size_t(filled), '#').c_str(), done,
+                                 bucketCount, el, left);
                     if (done == bucketCount) std::fprintf(stderr, "\n");
                 }
             }
@@ -236,6 +251,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         meta.seed = settings.seed;
         meta.hider = frame.hider == HiderKind::RayTrace ? "raytrace" : "hidden";
         meta.commit = settings.commit;
+        meta.fingerprint = frameFingerprint(scene, settings);
         std::vector<DisplaySpec> displays;
         for (size_t d = 0; d < options.displays.size(); ++d)
             displays.push_back(frameDisplay(options, scene.frame, d, settings));

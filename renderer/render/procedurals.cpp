@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "renderer/scene/camera.h"
-#include "renderer/scene/ricontext.h"
 
 namespace penumbra {
 
@@ -57,7 +56,8 @@ Scene withVisibleProcedurals(const Scene &scene, HiderKind hider, Diagnostics &d
             continue;
         }
         ++counts->read;
-        ProceduralGeometry g = RiContext::expand(p, diagnostics);
+        if (!p.reader) throw RibError(p.where, "Procedural: nothing here can read it");
+        ProceduralGeometry g = p.reader(p, diagnostics);
         for (Primitive &prim : g.primitives) out.primitives.push_back(std::move(prim));
         for (Procedural &q : g.procedurals) pending.push_back(std::move(q));
     }

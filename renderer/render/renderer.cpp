@@ -15,6 +15,7 @@
 #include "renderer/render/memory.h"
 #include "renderer/render/procedurals.h"
 #include "renderer/render/reflectionmaps.h"
+#include "renderer/rib/request.h"
 
 namespace penumbra {
 
@@ -25,10 +26,13 @@ double seconds(Clock::time_point a, Clock::time_point b) {
     return std::chrono::duration<double>(b - a).count();
 }
 
-void printSummary(const FrameStats &stats, const Options &options) {
-    std::fprintf(stderr, "penumbra: frame %d: %dx%d, %llu grids, %llu micropolygons, %.2fs\n",
-                 stats.frame, options.xres, options.yres, (unsigned long long)stats.grids,
-                 (unsigned long long)stats.micropolygons, stats.total);
+void printSummary(const FrameStats &stats, const Options &options, const SequencePosition &seq) {
+    char of[48] = "";  // "(3/24) " in a sequence of known length
+    if (seq.count > 1) std::snprintf(of, sizeof of, "(%d/%lld) ", seq.index, seq.count);
+    std::fprintf(stderr, "penumbra: frame %d: %s%dx%d, %llu grids, %llu micropolygons, %.2fs\n",
+                 stats.frame, of, options.xres, options.yres,
+                 (unsigned long long)stats.grids, (unsigned long long)stats.micropolygons,
+                 stats.total);
 }
 
 // Whether anything in the frame traces rays: the ray tracer itself, a light shadowed by rays,
@@ -59,6 +63,15 @@ struct ScratchDirectory {
 };
 
 }  // namespace
+
+std::string frameFingerprint(const Scene &scene, const RenderSettings &settings) {
+    uint64_t h = hashValues(scene.contentHash, uint64_t(int64_t(scene.frame)), settings.seed,
+                            uint64_t(frameHider(scene.options, settings)));
+    h = hashBytes(PENUMBRA_VERSION, h);
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)h);
+    return hex;
+}
 
 DisplaySpec frameDisplay(const Options &options, int frame, size_t d,
                          const RenderSettings &settings) {
@@ -130,7 +143,7 @@ FrameResult renderFrame(const Scene &input, const RenderSettings &settings,
     r.stats.proceduralsUnread = procedurals.unread;
     if (rays) rays->addStats(r.stats);
     r.stats.total = seconds(start, Clock::now());
-    if (settings.summary) printSummary(r.stats, scene.options);
+    if (settings.summary) printSummary(r.stats, scene.options, settings.sequence);
     return r;
 }
 

@@ -16,6 +16,13 @@ namespace penumbra {
 class MapCache;
 class GeometryCache;
 
+// Where a frame stands in the sequence the command renders, for the progress bar and summary.
+struct SequencePosition {
+    int index = 1;              // this frame is the index-th rendered
+    long long count = -1;       // frames to render, when known (-1: not known while streaming)
+    double secondsPerFrame = 0; // the mean of the frames rendered before it
+};
+
 struct RenderSettings {
     int threads = 0;  // 0: all cores
     uint64_t seed = 0;
@@ -30,6 +37,7 @@ struct RenderSettings {
     MapCache *mapCache = nullptr;
     // Ray-tracing geometry kept across the frames of a sequence (owned by the caller), or none.
     GeometryCache *geometryCache = nullptr;
+    SequencePosition sequence;
 };
 
 class Film;
@@ -41,6 +49,10 @@ struct FrameResult {
 
 FrameResult renderFrame(const Scene &scene, const RenderSettings &settings,
                         Diagnostics &diagnostics);
+
+// What the frame's pixels follow from: its RIB (Scene::contentHash), the frame number, the
+// seed, the hider and the version, as hex. Written into every image; --resume compares it.
+std::string frameFingerprint(const Scene &scene, const RenderSettings &settings);
 
 // The frame's display d as it is written, after -o.
 DisplaySpec frameDisplay(const Options &options, int frame, size_t d,

@@ -13,7 +13,7 @@ uint64_t peakResidentBytes() {
     return 0;
 }
 
-std::string statsJson(const std::vector<FrameStats> &frames) {
+std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats *sequence) {
     std::ostringstream o;
     o.precision(6);
     o << "{\"frames\": [";
@@ -32,6 +32,7 @@ std::string statsJson(const std::vector<FrameStats> &frames) {
           << ", \"reflection_maps\": " << f.reflectionMaps
           << ", \"procedurals_read\": " << f.proceduralsRead
           << ", \"procedurals_unread\": " << f.proceduralsUnread
+          << ", \"shapes_reused\": " << f.shapesReused
           << ", \"sample_test_efficiency\": " << eff;
         uint64_t rays = f.rays[0] + f.rays[1] + f.rays[2] + f.rays[3];
         if (rays > 0)
@@ -86,7 +87,20 @@ std::string statsJson(const std::vector<FrameStats> &frames) {
         }
         o << "], \"memory_peak_bytes\": " << f.memoryPeakBytes << "}";
     }
-    o << "]}\n";
+    o << "]";
+    if (sequence) {
+        double frameSeconds = 0;
+        for (const FrameStats &f : frames) frameSeconds += f.total;
+        o << ", \"sequence\": {\"inputs\": " << sequence->inputs
+          << ", \"frames_rendered\": " << frames.size() << ", \"frames_resumed\": [";
+        for (size_t i = 0; i < sequence->resumed.size(); ++i)
+            o << (i ? ", " : "") << sequence->resumed[i];
+        o << "], \"frames_skipped\": " << sequence->skipped
+          << ", \"wall_s\": " << sequence->wallSeconds << ", \"s_per_frame\": "
+          << (frames.empty() ? 0.0 : frameSeconds / double(frames.size()))
+          << ", \"memory_peak_bytes\": " << sequence->memoryPeakBytes << "}";
+    }
+    o << "}\n";
     return o.str();
 }
 

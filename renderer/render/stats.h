@@ -36,9 +36,19 @@ struct FrameStats {
     uint64_t rays[4] = {0, 0, 0, 0};  // camera, shadow, reflection, refraction (RayKind order)
     uint64_t rayGeometries = 0, rayGeometriesReused = 0, rayTriangles = 0;
     uint64_t memoryPeakBytes = 0;
+    uint64_t shapesReused = 0;  // geometry requests given the previous frame's shapes
 };
 
-std::string statsJson(const std::vector<FrameStats> &frames);
+// A sequence as the command ran it: what it rendered, what it found done, what it cost.
+struct SequenceStats {
+    int inputs = 0;                   // RIB files read
+    std::vector<int> resumed;         // frames --resume found finished and left alone
+    int skipped = 0;                  // frames --frames left out
+    double wallSeconds = 0;           // from start to the last frame written
+    uint64_t memoryPeakBytes = 0;
+};
+
+std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats *sequence = nullptr);
 uint64_t peakResidentBytes();
 
 }  // namespace penumbra

@@ -14,6 +14,13 @@
 
 namespace penumbra {
 
+struct Procedural;
+struct ProceduralGeometry;
+class Diagnostics;
+// Reads a procedural's RIB: the RI layer (renderer/ri) supplies it, so the renderer reads
+// procedurals without depending on the RI state machine.
+using ProceduralReader = ProceduralGeometry (*)(const Procedural &, Diagnostics &);
+
 struct Procedural {
     enum class Kind { DelayedReadArchive, RunProgram };
     Kind kind = Kind::DelayedReadArchive;
@@ -30,6 +37,7 @@ struct Procedural {
     int frame = 0;
     int depth = 0;  // procedurals read from procedurals
     SourceLocation where;
+    ProceduralReader reader = nullptr;
 };
 
 struct Primitive;

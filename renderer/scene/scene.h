@@ -33,6 +33,10 @@ struct Scene {
     Options options;
     int frame = 0;
     double parseSeconds = 0;  // reading the RIB of this frame (since the previous WorldEnd)
+    // A fingerprint of the RIB the frame was made from: its own requests and those outside any
+    // frame before it (archives included). --resume compares it with a finished image's.
+    uint64_t contentHash = 0;
+    uint64_t shapesReused = 0;  // geometry requests that took the previous frame's shapes
     std::vector<LightInstance> lights;
     std::vector<Primitive> primitives;
     // Procedurals whose geometry is read only if a view of the frame can see them.

@@ -68,4 +68,14 @@ TransformKeys TransformKeys::then(const Mat4 &rhs) const {
     return r;
 }
 
+std::vector<float> shutterKeys(const std::vector<float> &keys, float open, float close) {
+    std::vector<float> t{open};
+    if (keys.size() > 1 && close > open) {
+        for (float k : keys)
+            if (k > open && k < close) t.push_back(k);
+        t.push_back(close);
+    }
+    return t;
+}
+
 }  // namespace penumbra

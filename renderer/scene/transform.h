@@ -22,6 +22,10 @@ struct TransformKeys {
 
 // Union of two sorted key-time lists.
 std::vector<float> mergeTimes(const std::vector<float> &a, const std::vector<float> &b);
+// The key times a shutter sees of motion keyed at `keys`: its open and close and the keys strictly
+// between (keys may lie anywhere, one pair for a whole shot); only `open` when the shutter is
+// closed or there is one key.
+std::vector<float> shutterKeys(const std::vector<float> &keys, float open, float close);
 // Matrices keyed at `times`, at any time: linear between keys, held outside them.
 Mat4 matrixAt(const std::vector<float> &times, const std::vector<Mat4> &matrices, float time);
 

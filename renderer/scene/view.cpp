@@ -2,11 +2,14 @@
 
 namespace penumbra {
 
-ViewPrimitive placeInView(const Primitive &p, const TransformKeys &cameraFromWorld) {
+ViewPrimitive placeInView(const Primitive &p, const TransformKeys &cameraFromWorld,
+                          float shutterOpen, float shutterClose) {
     ViewPrimitive v;
     v.primitive = &p;
     bool cameraMoves = cameraFromWorld.isMoving();
-    v.times = cameraMoves ? mergeTimes(p.times, cameraFromWorld.times) : p.times;
+    // Only the shutter's stretch of the motion, so a frame sees its own interval only.
+    v.times = shutterKeys(cameraMoves ? mergeTimes(p.times, cameraFromWorld.times) : p.times,
+                          shutterOpen, shutterClose);
     v.cameraFromObject.clear();
     for (float t : v.times) {
         Mat4 m = cameraFromWorld.at(t) * p.worldFromObjectAt(t);

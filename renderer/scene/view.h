@@ -1,5 +1,6 @@
-// A primitive as one camera sees it: its key times merged with the camera's (a moving camera
-// moves everything), and the camera-space transform at each key. Built per view and frame from
+// A primitive as one camera sees it over the shutter: its key times merged with the camera's (a
+// moving camera moves everything) and clipped to the shutter, and the camera-space transform at
+// each key. Built per view and frame from
 // the world-space Primitive, so views share the scene instead of copying it.
 #pragma once
 
@@ -25,6 +26,9 @@ struct ViewPrimitive {
     void homogeneousPositions(int key, int n, const Vec2 *uv, Vec4 *P) const;
 };
 
-ViewPrimitive placeInView(const Primitive &primitive, const TransformKeys &cameraFromWorld);
+// Keys at the shutter's open and close and at every key between; one key, at open, when the
+// shutter is closed or nothing moves.
+ViewPrimitive placeInView(const Primitive &primitive, const TransformKeys &cameraFromWorld,
+                          float shutterOpen, float shutterClose);
 
 }  // namespace penumbra

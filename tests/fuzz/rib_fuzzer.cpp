@@ -7,7 +7,7 @@
 #include <string_view>
 
 #include "renderer/render/renderer.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 
 using namespace penumbra;
 

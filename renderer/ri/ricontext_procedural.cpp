@@ -5,7 +5,7 @@
 #include "renderer/rib/args.h"
 #include "renderer/rib/program.h"
 #include "renderer/scene/camera.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 
 namespace penumbra {
 
@@ -26,6 +26,7 @@ bool RiContext::handleProcedural(const Request &req) {
         return true;
     }
     Procedural p;
+    p.reader = &RiContext::expand;
     if (kind == "DelayedReadArchive") {
         if (args.empty()) throw RibError(req.where, "DelayedReadArchive needs a file name");
         p.kind = Procedural::Kind::DelayedReadArchive;

@@ -1,4 +1,4 @@
-#include "renderer/scene/framelist.h"
+#include "renderer/ri/framelist.h"
 
 #include <cerrno>
 #include <cstdlib>
@@ -55,8 +55,14 @@ FrameList FrameList::parse(const std::string &text) {
 
 bool FrameList::contains(int frame) const {
     for (const Range &r : ranges_)
-        if (frame >= r.first && frame <= r.last && (frame - r.first) % r.step == 0) return true;
+        if (inRange(r, frame)) return true;
     return false;
+}
+
+long long FrameList::count() const {
+    long long n = 0;
+    forEach([&](int) { return ++n <= MaxCounted; });
+    return n > MaxCounted ? -1 : n;
 }
 
 }  // namespace penumbra

@@ -11,7 +11,7 @@
 #include "renderer/film/output.h"
 #include "renderer/rib/args.h"
 #include "renderer/scene/camera.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 #include "shading/light.h"
 #include "shading/surface.h"
 

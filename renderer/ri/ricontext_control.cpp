@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "renderer/rib/args.h"
-#include "renderer/scene/conditions.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/conditions.h"
+#include "renderer/ri/ricontext.h"
 
 namespace penumbra {
 

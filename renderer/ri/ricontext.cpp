@@ -1,4 +1,4 @@
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 
 #include <algorithm>
 
@@ -110,6 +110,7 @@ Mat4 RiContext::currentCameraFromObject() const {
 
 void RiContext::handle(const Request &req) {
     const std::string &n = req.name;
+    contentHash_ = hashRequest(req, contentHash_);
     if (recordArchive(req) || conditionallySkipped(req)) return;
     if (proceduralDepth_ > 0 &&
         (n == "WorldBegin" || n == "WorldEnd" || n == "FrameBegin" || n == "FrameEnd"))
@@ -131,6 +132,7 @@ void RiContext::handle(const Request &req) {
         auto d = parseDeclaration(decl, &inlineName);
         if (!d) throw RibError(req.where, "Declare: malformed declaration \"" + decl + "\"");
         declarations_.declare(name, *d);
+        declarationsHash_ = hashRequest(req, declarationsHash_);
         return;
     }
     if (n == "FrameBegin") {
@@ -138,12 +140,16 @@ void RiContext::handle(const Request &req) {
         if (!req.args.empty())
             frame_ = wholeNumber(req, numberArgs(req, &i, 1)[0], -1e9, 1e9, "the frame number");
         skippingFrame_ = frames_ && !frames_->contains(frame_);
+        hashStack_.push_back(contentHash_);
         pushBlock(Block::Frame, req.where);
         pushState(true);
         return;
     }
     if (n == "FrameEnd") {
         popBlock(Block::Frame, req);
+        // What a frame said is its own: the next frame's fingerprint does not depend on it.
+        contentHash_ = hashStack_.back();
+        hashStack_.pop_back();
         skippingFrame_ = false;
         cameraLights_.clear();
         lightHandles_.clear();
@@ -305,7 +311,10 @@ void RiContext::worldBegin(const Request &req) {
     if (inWorld_) throw RibError(req.where, "WorldBegin inside a world block");
     // A world outside any FrameBegin is the frame numbered by the count so far.
     bool inFrame = std::find(blocks_.begin(), blocks_.end(), Block::Frame) != blocks_.end();
-    if (!inFrame) skippingFrame_ = frames_ && !frames_->contains(frame_);
+    if (!inFrame) {
+        skippingFrame_ = frames_ && !frames_->contains(frame_);
+        hashStack_.push_back(contentHash_);
+    }
     pushBlock(Block::World, req.where);
     options_.cameraFromWorld = transform_;
     options_.where.worldBegin = req.where;
@@ -363,17 +372,28 @@ void RiContext::worldEnd(const Request &req) {
     o.shutterOffset = 0;
     auto now = std::chrono::steady_clock::now();
     scene_.parseSeconds = std::chrono::duration<double>(now - lastFrameEnd_).count();
-    lastFrameEnd_ = now;
+    scene_.contentHash = contentHash_;
+    scene_.shapesReused = shapes_->reused() - shapesReusedBefore_;
+    shapesReusedBefore_ = shapes_->reused();
+    framesFound_.push_back(frame_);
+    bool skipped = skippingFrame_;
     if (skippingFrame_)
         ++framesSkipped_;
     else if (onJob_)
-        onJob_(Job{std::make_shared<const Scene>(std::move(scene_)), {}});
+        onJob_(Job{std::make_shared<const Scene>(std::move(scene_)), {}, {}});
+    lastFrameEnd_ = std::chrono::steady_clock::now();  // after any wait for the queue to have room
     scene_.primitives.clear();
     scene_.lights.clear();
     popState(true, true);
     ++frame_;
     bool inFrame = std::find(blocks_.begin(), blocks_.end(), Block::Frame) != blocks_.end();
-    if (!inFrame) skippingFrame_ = false;
+    if (!inFrame) {
+        skippingFrame_ = false;
+        contentHash_ = hashStack_.back();
+        hashStack_.pop_back();
+    }
+    // A frame --frames leaves out builds nothing, so it does not age the shapes either.
+    if (!skipped) shapes_->nextFrame();
 }
 
 void RiContext::addPrimitive(Primitive prim) {
@@ -414,6 +434,8 @@ void RiContext::emitPrimitive(std::vector<std::shared_ptr<const Shape>> shapes,
 }
 
 void RiContext::addShapes(const Request &req, ShapeList shapes) {
+    if (shapeKey_) shapes_->insert(*shapeKey_, shapes);
+    shapeKey_.reset();
     if (motion_.active) {
         if (!motion_.transforms.empty())
             throw RibError(req.where, "motion block mixes transforms and geometry");

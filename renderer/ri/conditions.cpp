@@ -1,4 +1,4 @@
-#include "renderer/scene/conditions.h"
+#include "renderer/ri/conditions.h"
 
 #include <regex.h>
 #include <cctype>

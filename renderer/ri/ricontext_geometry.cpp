@@ -9,7 +9,7 @@
 
 #include "renderer/geometry/subdivision.h"
 #include "renderer/rib/args.h"
-#include "renderer/scene/ricontext.h"
+#include "renderer/ri/ricontext.h"
 #include "shading/envmap.h"
 
 namespace penumbra {
@@ -41,6 +41,17 @@ size_t sum(const std::vector<int> &v) {
 
 bool RiContext::handleGeometry(const Request &req) {
     const std::string &n = req.name;
+    // The same request as in this frame or the last one: the same shapes (addShapes keeps new
+    // ones under the key).
+    shapeKey_.reset();
+    if (ShapeCache::cacheable(n)) {
+        uint64_t key = hashRequest(req, declarationsHash_);
+        if (const ShapeList *shapes = shapes_->find(key)) {
+            addShapes(req, *shapes);
+            return true;
+        }
+        shapeKey_ = key;
+    }
     static const std::map<std::string, std::pair<QuadricKind, int>> quadrics = {
         {"Sphere", {QuadricKind::Sphere, 4}},
         {"Cylinder", {QuadricKind::Cylinder, 4}},
@@ -270,7 +281,7 @@ bool RiContext::handleTextures(const Request &req) {
                 diagnostics->warning(where, request + ": cannot make \"" + out + "\" from \"" + in +
                                                 "\": " + OIIO::geterror());
         };
-        if (onJob_) onJob_(Job{nullptr, job});
+        if (onJob_) onJob_(Job{nullptr, job, out});
     };
     if (n == "MakeTexture") {
         size_t i = 0;
@@ -308,7 +319,8 @@ bool RiContext::handleTextures(const Request &req) {
         if (onJob_)
             onJob_(Job{nullptr, [=] {
                            makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where);
-                       }});
+                       },
+                       out});
         return true;
     }
     return false;

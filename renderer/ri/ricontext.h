@@ -12,19 +12,22 @@
 
 #include "renderer/geometry/builders.h"
 #include "renderer/rib/parser.h"
-#include "renderer/scene/conditions.h"
+#include "renderer/ri/conditions.h"
 #include "renderer/scene/declarations.h"
-#include "renderer/scene/framelist.h"
+#include "renderer/ri/framelist.h"
+#include "renderer/ri/shapecache.h"
 #include "renderer/scene/scene.h"
 #include "renderer/util/diagnostics.h"
 
 namespace penumbra {
 
 // What the input asks to be done, in order: render a frame, or make a texture from an image.
-// Jobs run only after the whole input has parsed, so bad input leaves no image behind.
+// The command runs them as they come (renderer/ri/framestream.h), so a frame renders while the
+// next one parses.
 struct Job {
     std::shared_ptr<const Scene> scene;  // a frame to render, or
     std::function<void()> make;          // a MakeTexture-style conversion
+    std::string makes;                   // the file `make` writes
 };
 
 class RiContext {
@@ -39,6 +42,13 @@ class RiContext {
     // their blocks and state go; no geometry is built and no frame is handed on for them.
     void selectFrames(std::optional<FrameList> frames) { frames_ = std::move(frames); }
     int framesSkipped() const { return framesSkipped_; }
+    // The frame numbers of the worlds read so far, rendered or left out.
+    const std::vector<int> &framesFound() const { return framesFound_; }
+    // Shapes kept across the contexts of a sequence's files (owned by the caller).
+    void shareShapes(ShapeCache *shapes) {
+        shapes_ = shapes ? shapes : &ownShapes_;
+        shapesReusedBefore_ = shapes_->reused();
+    }
     // Reads a procedural's RIB (its archive, or its program's answer) in the state its request
     // was met in (ricontext_procedural.cpp). RibError for a missing archive or failed program.
     static ProceduralGeometry expand(const Procedural &procedural, Diagnostics &diagnostics);
@@ -134,6 +144,15 @@ class RiContext {
     bool skippingFrame_ = false;  // in a frame --frames leaves out
     int framesSkipped_ = 0;
     std::chrono::steady_clock::time_point lastFrameEnd_ = std::chrono::steady_clock::now();
+    // A fingerprint of the requests in force (Scene::contentHash); frames restore it at their end.
+    uint64_t contentHash_ = 0;
+    std::vector<uint64_t> hashStack_;
+    uint64_t declarationsHash_ = 0;  // every Declare so far: parameter lists read by them
+    ShapeCache ownShapes_;
+    ShapeCache *shapes_ = &ownShapes_;
+    uint64_t shapesReusedBefore_ = 0;
+    std::vector<int> framesFound_;
+    std::optional<uint64_t> shapeKey_;  // the geometry request being built, to cache its shapes
 };
 
 }  // namespace penumbra
