@@ -1,0 +1,89 @@
+// Shutter times are absolute and motion keys may lie anywhere: each frame sees exactly its own
+// interval of the motion, so a sequence's blur streaks tile the path.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "helpers.h"
+
+using namespace penumbra;
+
+namespace {
+
+// A bar 4 pixels wide over all 8 rows; its left edge at x = 4 + 8 t, from keys at t = 0 and 4
+// (one pair for the whole shot, unless `keys` says otherwise).
+std::string barRib(float open, float close, const std::string &keys = "[0 4]",
+                   float x0 = 4, float x1 = 36) {
+    std::ostringstream o;
+    o << test::orthoHeader(48, 8, 8) << "Shutter " << open << " " << close << "\n"
+      << "WorldBegin\nSurface \"constant\"\nMotionBegin " << keys << "\nTranslate " << x0
+      << " 0 5\nTranslate " << x1 << " 0 5\nMotionEnd\n"
+      << "Polygon \"P\" [0 0 0  4 0 0  4 8 0  0 8 0]\nWorldEnd\n";
+    return o.str();
+}
+
+// The fraction of [open, close] during which column px is covered, averaged over the column,
+// for a left edge at a + b t.
+double coverage(int px, double open, double close, double a, double b) {
+    constexpr int steps = 4000;
+    double sum = 0;
+    for (int i = 0; i < steps; ++i) {
+        double t = open + (close - open) * (i + 0.5) / steps, left = a + b * t;
+        sum += std::max(0.0, std::min(px + 1.0, left + 4) - std::max(double(px), left));
+    }
+    return sum / steps;
+}
+
+std::vector<double> alphaRow(const FrameResult &r) { return test::filmProfile(*r.film, 3, 0); }
+
+}  // namespace
+
+TEST_CASE("consecutive frames' streaks tile the path: no gap, no overlap, under a 360-degree "
+          "shutter") {
+    std::vector<double> sum(48, 0.0);
+    for (int f = 0; f < 4; ++f) {
+        INFO("frame " << f);
+        std::vector<double> a = alphaRow(test::renderRib(barRib(float(f), float(f + 1))));
+        double se = 0;
+        for (int px = 0; px < 48; ++px) {
+            double want = coverage(px, f, f + 1, 4, 8);
+            se += (a[px] - want) * (a[px] - want);
+            sum[px] += a[px];
+            // Outside this frame's stretch of the path nothing is drawn at all.
+            if (want == 0) CHECK(a[px] == 0);
+        }
+        CHECK(std::sqrt(se / 48) < 0.02);
+    }
+    // Every column inside the path is covered for 4 / 8 of a time unit, whichever frame saw it.
+    for (int px = 8; px < 36; ++px) {
+        INFO("column " << px);
+        CHECK(sum[px] == Approx(0.5).margin(0.03));
+    }
+}
+
+TEST_CASE("an exporter's per-frame keys past the shutter: Shutter 12 12.5 over MotionBegin "
+          "[12 13] shows half the step") {
+    // The edge goes from 4 to 12 over [12, 13]: 4 + 8 (t - 12).
+    std::vector<double> a = alphaRow(test::renderRib(barRib(12, 12.5f, "[12 13]", 4, 12)));
+    double se = 0;
+    for (int px = 0; px < 48; ++px) {
+        double want = coverage(px, 12, 12.5, 4 - 8 * 12, 8);
+        se += (a[px] - want) * (a[px] - want);
+        if (want == 0) CHECK(a[px] == 0);
+    }
+    CHECK(std::sqrt(se / 48) < 0.02);
+    // The bar's far edge reaches 12 at the close, not the 20 of the key at 13.
+    CHECK(a[11] > 0.05);
+    CHECK(a[12] == 0);
+}
+
+TEST_CASE("a closed shutter inside a shot's keys shows the primitive where it is then") {
+    // Keys [0 100] carry the edge from 0 to 100; at t = 50 it is at 50 (not held at t = 0).
+    std::vector<double> a =
+        alphaRow(test::renderRib(barRib(25, 25, "[0 100]", 0, 40)));  // edge at 0.4 * 25 = 10
+    for (int px = 0; px < 48; ++px) CHECK(a[px] == Approx(px >= 10 && px < 14 ? 1 : 0));
+}
+
+TEST_CASE("Shutter with open after close is a FILE:LINE error") {
+    CHECK(test::parseErrorAt("Format 8 8 1\nShutter 2 1\nWorldBegin\nWorldEnd\n") == "test.rib:2");
+}
