@@ -4,11 +4,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
 namespace fs = std::filesystem;
@@ -199,4 +201,118 @@ TEST_CASE("the --frames option renders only the frames it lists") {
     }
     CHECK(run("--frames 5-1 in.rib", five).status == 2);
     CHECK(run("--frames x in.rib", five).status == 2);
+}
+
+namespace {
+
+// Three frames of a sphere moving right, each to its own r.N.exr; frame 3's radius is `r3`.
+std::string threeFrames(const std::string &r3 = "1") {
+    std::string rib = "Format 24 16 1\nPixelSamples 2 2\nProjection \"perspective\"\n";
+    for (int f = 1; f <= 3; ++f) {
+        std::string n = std::to_string(f);
+        rib += "FrameBegin " + n + "\nDisplay \"r." + n + ".exr\" \"file\" \"rgba\"\nShutter " +
+               n + " " + std::to_string(f + 1) + "\nTranslate 0 0 5\nWorldBegin\n" +
+               "MotionBegin [1 4]\nTranslate -1 0 0\nTranslate 2 0 0\nMotionEnd\nSphere " +
+               (f == 3 ? r3 : "1") + " -1 1 360\nWorldEnd\nFrameEnd\n";
+    }
+    return rib;
+}
+
+std::vector<float> pixelsOf(const fs::path &file) {
+    auto in = OIIO::ImageInput::open(file.string());
+    if (!in) return {};
+    const OIIO::ImageSpec &spec = in->spec();
+    std::vector<float> p(size_t(spec.width) * spec.height * spec.nchannels);
+    in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, p.data());
+    return p;
+}
+
+// An old time, set by hand: a file that keeps it was not touched.
+const fs::file_time_type longAgo = fs::file_time_type::clock::now() - std::chrono::hours(24 * 365);
+
+}  // namespace
+
+TEST_CASE("resuming (--resume) leaves finished frames alone and renders the missing and the changed; "
+          "a resumed sequence equals an uninterrupted one") {
+    fs::path dir = scratch();
+    auto path = [&](int f) { return dir / ("r." + std::to_string(f) + ".exr"); };
+    for (int f = 1; f <= 3; ++f) fs::remove(path(f));
+    REQUIRE(run("--quiet in.rib", threeFrames()).status == 0);
+    std::vector<float> whole[4];
+    for (int f = 1; f <= 3; ++f) whole[f] = pixelsOf(path(f));
+    REQUIRE(!whole[2].empty());
+
+    // Frame 2 lost (a killed render leaves no file under the final name); 1 and 3 finished.
+    fs::remove(path(2));
+    fs::last_write_time(path(1), longAgo);
+    fs::last_write_time(path(3), longAgo);
+    Run r = run("--resume --stats st.json in.rib", threeFrames());
+    CHECK(r.status == 0);
+    CHECK(fs::last_write_time(path(1)) == longAgo);
+    CHECK(fs::last_write_time(path(3)) == longAgo);
+    CHECK(pixelsOf(path(2)) == whole[2]);
+    CHECK(r.err.find("frame 1: finished before") != std::string::npos);
+    std::ifstream st(dir / "st.json");
+    std::string json((std::istreambuf_iterator<char>(st)), {});
+    CHECK(json.find("\"frames_resumed\": [1, 3]") != std::string::npos);
+    CHECK(json.find("\"frames_rendered\": 1") != std::string::npos);
+
+    // Frame 3's RIB changes: only it renders again.
+    fs::last_write_time(path(2), longAgo);
+    CHECK(run("--quiet --resume in.rib", threeFrames("0.5")).status == 0);
+    CHECK(fs::last_write_time(path(1)) == longAgo);
+    CHECK(fs::last_write_time(path(2)) == longAgo);
+    CHECK(fs::last_write_time(path(3)) != longAgo);
+    CHECK(pixelsOf(path(3)) != whole[3]);
+
+    // A setting that changes pixels (the seed) renders everything again.
+    for (int f = 1; f <= 3; ++f) fs::last_write_time(path(f), longAgo);
+    CHECK(run("--quiet --resume --seed 5 in.rib", threeFrames("0.5")).status == 0);
+    for (int f = 1; f <= 3; ++f) CHECK(fs::last_write_time(path(f)) != longAgo);
+
+    // An image someone else wrote under the name is not a finished frame.
+    OIIO::ImageBuf other(OIIO::ImageSpec(24, 16, 4, OIIO::TypeDesc::FLOAT));
+    REQUIRE(other.write(path(1).string()));
+    CHECK(run("--quiet --resume --seed 5 in.rib", threeFrames("0.5")).status == 0);
+    CHECK(!pixelsOf(path(1)).empty());
+    CHECK(pixelsOf(path(1)) != std::vector<float>(24 * 16 * 4, 0.0f));
+}
+
+TEST_CASE("resuming with a display that cannot be written: exit 1 naming it") {
+    Run r = run("--quiet --resume in.rib",
+                "Format 8 8 1\nDisplay \"nowhere/x.exr\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n");
+    CHECK(r.status == 1);
+    CHECK(r.err.find("in.rib:2: error") != std::string::npos);
+    CHECK(r.err.find("nowhere") != std::string::npos);
+}
+
+TEST_CASE("frames that no input file holds exit 2 naming them, after the others render") {
+    fs::path dir = scratch();
+    fs::remove(dir / "r.2.exr");
+    Run r = run("--quiet --frames 2,5-9x2 in.rib", threeFrames());
+    CHECK(r.status == 2);
+    CHECK(r.err.find("no input file holds frame 5, 7, 9") != std::string::npos);
+    CHECK(fs::exists(dir / "r.2.exr"));
+    CHECK(run("--quiet --frames 2-x in.rib", threeFrames()).status == 2);
+}
+
+TEST_CASE("several files are one sequence to --frames and the summary") {
+    fs::path dir = scratch();
+    std::string rib = threeFrames();
+    // Split the frames into one file each, as exporters write them.
+    std::string header = rib.substr(0, rib.find("FrameBegin"));
+    for (int f = 1; f <= 3; ++f) {
+        size_t a = rib.find("FrameBegin " + std::to_string(f));
+        size_t b = rib.find("FrameEnd", a) + 9;
+        std::ofstream(dir / ("shot." + std::to_string(f) + ".rib")) << header << rib.substr(a, b - a);
+        fs::remove(dir / ("r." + std::to_string(f) + ".exr"));
+    }
+    Run r = run("--frames 2-3 shot.1.rib shot.2.rib shot.3.rib");
+    CHECK(r.status == 0);
+    CHECK(!fs::exists(dir / "r.1.exr"));
+    CHECK(fs::exists(dir / "r.2.exr"));
+    CHECK(fs::exists(dir / "r.3.exr"));
+    // Frame i of the sequence's N, counted over the files.
+    CHECK(r.err.find("frame 2: (1/2)") != std::string::npos);
+    CHECK(r.err.find("frame 3: (2/2)") != std::string::npos);
 }
