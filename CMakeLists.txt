@@ -168,6 +168,24 @@ if(BUILD_TESTING)
   endforeach()
 endif()
 
+# tools/farm on a real one-node Slurm cluster (../shared/farm/start.sh); one cluster at a time.
+if(BUILD_TESTING)
+  foreach(case
+      "identical|a 6-frame shot through tools/farm submit --wait equals a local render"
+      "resubmit|a task killed mid-frame leaves no partial image and submitting again completes the shot"
+      "failure|a failing frame is tried twice then reported with its FILE:LINE error"
+      "noslurm|without a reachable Slurm tools/farm says so and exits 1")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 mode)
+    list(GET parts 1 title)
+    add_test(NAME "farm:${title}"
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_farm.sh $<TARGET_FILE:penumbra>
+        ${CMAKE_CURRENT_SOURCE_DIR} ${mode})
+    set_tests_properties("farm:${title}" PROPERTIES TIMEOUT 300 LABELS farm
+      RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
+  endforeach()
+endif()
+
 # The paper's figures render (small) through the command, with the passes they ask for.
 if(BUILD_TESTING)
   file(GLOB PAPER_RIBS "${CMAKE_CURRENT_SOURCE_DIR}/scenes/paper/*.rib")

@@ -3,13 +3,15 @@
 # default scene ("render", the default) or runs the whole test suite ("test": the release
 # build's tests, then the unit tests and hostile inputs again under AddressSanitizer and
 # UndefinedBehaviorSanitizer), or everything, the RIB corpus too, under the sanitizers
-# ("sanitize").
+# ("sanitize"). ffmpeg makes the sequence previews (tools/movie); slurm-wlm, munge and bc run
+# the farm tests on a one-node cluster of this machine (tools/farm).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-render}"
 
 packages=(build-essential cmake ninja-build pkg-config zlib1g-dev libosd-dev libopenimageio-dev
-          openimageio-tools libopenexr-dev libimath-dev libglm-dev catch2 libtbb-dev libembree-dev)
+          openimageio-tools libopenexr-dev libimath-dev libglm-dev catch2 libtbb-dev libembree-dev
+          ffmpeg slurm-wlm munge bc python3)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -43,7 +45,7 @@ case "$mode" in
         ;;
     test)
         ctest --test-dir build --output-on-failure -j "$(nproc)"
-        sanitized -E '^(corpus|paper):'
+        sanitized -E '^(corpus|paper|farm):'
         ;;
     sanitize)
         sanitized

@@ -207,6 +207,7 @@ int main(int argc, char **argv) {
     int index = 0;
     double renderSeconds = 0;
     std::set<int> found;
+    bool failed = false;
     try {
         FrameStream stream(input, diagnostics);
         while (std::optional<Job> job = stream.next()) {
@@ -235,8 +236,12 @@ int main(int argc, char **argv) {
                 frames.empty() ? 0 : renderSeconds / double(frames.size());
             for (size_t d = 0; d < scene.options.displays.size(); ++d)
                 checkDisplayWritable(frameDisplay(scene.options, scene.frame, d, settings));
+            std::vector<std::string> outputs;
+            for (size_t d = 0; d < scene.options.displays.size(); ++d)
+                outputs.push_back(frameDisplay(scene.options, scene.frame, d, settings).name);
             if (resume && frameFinished(scene, settings)) {
                 sequence.resumed.push_back(scene.frame);
+                sequence.outputs.emplace_back(scene.frame, outputs);
                 if (settings.summary)
                     std::fprintf(stderr, "penumbra: frame %d: finished before; left as it is\n",
                                  scene.frame);
@@ -246,6 +251,7 @@ int main(int argc, char **argv) {
                 diagnostics.warningOnce("nodisplay", "frame " + std::to_string(scene.frame) +
                                                          " has no Display; nothing is written");
             frames.push_back(renderFrame(scene, settings, diagnostics).stats);
+            sequence.outputs.emplace_back(scene.frame, outputs);
             renderSeconds += frames.back().total;
             job.reset();  // the frame's scene is freed before the next one is taken
             maps.nextFrame();
@@ -255,15 +261,16 @@ int main(int argc, char **argv) {
         sequence.skipped = stream.framesSkipped();
     } catch (const RibError &e) {
         std::fprintf(stderr, "%s\n", e.what());
-        return 1;
+        failed = true;
     } catch (const std::exception &e) {
         std::fprintf(stderr, "penumbra: error: %s\n", e.what());
-        return 1;
+        failed = true;
     }
+    // The statistics hold what was done, also when a frame failed (a farm reads them).
     sequence.wallSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     sequence.memoryPeakBytes = peakResidentBytes();
-    if (!writeStats(statsFile, frames, sequence)) return 1;
+    if (!writeStats(statsFile, frames, sequence) || failed) return 1;
     if (frameList) {
         std::vector<int> missing = frameList->missing([&](int f) { return found.count(f) > 0; }, 11);
         if (!missing.empty()) {

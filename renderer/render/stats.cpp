@@ -1,6 +1,7 @@
 #include "renderer/render/stats.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -12,6 +13,28 @@ uint64_t peakResidentBytes() {
         if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
     return 0;
 }
+
+namespace {
+
+// A JSON string literal: quotes, backslashes and control characters escaped.
+std::string jsonString(const std::string &s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if ((unsigned char)c < 0x20) {
+            char hex[8];
+            std::snprintf(hex, sizeof hex, "\\u%04x", c);
+            out += hex;
+        } else {
+            out += c;
+        }
+    }
+    return out + "\"";
+}
+
+}  // namespace
 
 std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats *sequence) {
     std::ostringstream o;
@@ -80,7 +103,7 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
         o << "}, \"lights\": [";
         for (size_t l = 0; l < f.lights.size(); ++l) {
             const LightStats &s = f.lights[l];
-            o << (l ? ", " : "") << "{\"name\": \"" << s.name << "\", \"maps\": " << s.maps
+            o << (l ? ", " : "") << "{\"name\": " << jsonString(s.name) << ", \"maps\": " << s.maps
               << ", \"maps_reused\": " << s.mapsReused << ", \"map_time_s\": " << s.mapSeconds
               << ", \"lookups\": " << s.lookups << ", \"lookup_time_s\": " << s.lookupSeconds
               << "}";
@@ -98,7 +121,14 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
         o << "], \"frames_skipped\": " << sequence->skipped
           << ", \"wall_s\": " << sequence->wallSeconds << ", \"s_per_frame\": "
           << (frames.empty() ? 0.0 : frameSeconds / double(frames.size()))
-          << ", \"memory_peak_bytes\": " << sequence->memoryPeakBytes << "}";
+          << ", \"memory_peak_bytes\": " << sequence->memoryPeakBytes << ", \"outputs\": {";
+        for (size_t i = 0; i < sequence->outputs.size(); ++i) {
+            o << (i ? ", " : "") << "\"" << sequence->outputs[i].first << "\": [";
+            const std::vector<std::string> &names = sequence->outputs[i].second;
+            for (size_t n = 0; n < names.size(); ++n) o << (n ? ", " : "") << jsonString(names[n]);
+            o << "]";
+        }
+        o << "}}";
     }
     o << "}\n";
     return o.str();

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace penumbra {
@@ -43,6 +44,8 @@ struct FrameStats {
 struct SequenceStats {
     int inputs = 0;                   // RIB files read
     std::vector<int> resumed;         // frames --resume found finished and left alone
+    // Every frame rendered or found finished, with its images (display names, in order).
+    std::vector<std::pair<int, std::vector<std::string>>> outputs;
     int skipped = 0;                  // frames --frames left out
     double wallSeconds = 0;           // from start to the last frame written
     uint64_t memoryPeakBytes = 0;
