@@ -307,3 +307,25 @@ TEST_CASE("Geometry \"teapot\" is Newell's teapot, other Geometry warns") {
     CHECK(log.str().find("test.rib:2: warning: Geometry \"cow\" is not built in") !=
           std::string::npos);
 }
+
+TEST_CASE("a frame's content hash covers its own requests and those outside frames before it") {
+    auto hashes = [](const std::string &rib) {
+        std::vector<uint64_t> h;
+        for (auto &scene : test::parseScenes(rib)) h.push_back(scene->contentHash);
+        return h;
+    };
+    auto frame = [](int n, const std::string &body) {
+        return "FrameBegin " + std::to_string(n) + "\nWorldBegin\n" + body + "WorldEnd\nFrameEnd\n";
+    };
+    std::string a = frame(1, "Sphere 1 -1 1 360\n"), b = frame(2, "Sphere 2 -2 2 360\n");
+    std::vector<uint64_t> base = hashes("Format 8 8 1\n" + a + b);
+    REQUIRE(base.size() == 2);
+    CHECK(base[0] != base[1]);
+    // Frame 2 alone, after the same requests outside frames: the same hash (what frame 1 said
+    // is its own), and a changed frame 1 leaves frame 2's hash alone.
+    CHECK(hashes("Format 8 8 1\n" + b)[0] == base[1]);
+    CHECK(hashes("Format 8 8 1\n" + frame(1, "Sphere 3 -3 3 360\n") + b)[1] == base[1]);
+    // Comments and line breaks are not content; an option outside the frames is.
+    CHECK(hashes("# a comment\nFormat 8 8 1\n\n" + a + b) == base);
+    CHECK(hashes("Format 8 9 1\n" + a + b)[1] != base[1]);
+}

@@ -110,6 +110,7 @@ Mat4 RiContext::currentCameraFromObject() const {
 
 void RiContext::handle(const Request &req) {
     const std::string &n = req.name;
+    hashBefore_ = contentHash_;
     contentHash_ = hashRequest(req, contentHash_);
     if (recordArchive(req) || conditionallySkipped(req)) return;
     if (proceduralDepth_ > 0 &&
@@ -140,7 +141,7 @@ void RiContext::handle(const Request &req) {
         if (!req.args.empty())
             frame_ = wholeNumber(req, numberArgs(req, &i, 1)[0], -1e9, 1e9, "the frame number");
         skippingFrame_ = frames_ && !frames_->contains(frame_);
-        hashStack_.push_back(contentHash_);
+        hashStack_.push_back(hashBefore_);  // the frame's own requests, this one too, end with it
         pushBlock(Block::Frame, req.where);
         pushState(true);
         return;
@@ -313,7 +314,7 @@ void RiContext::worldBegin(const Request &req) {
     bool inFrame = std::find(blocks_.begin(), blocks_.end(), Block::Frame) != blocks_.end();
     if (!inFrame) {
         skippingFrame_ = frames_ && !frames_->contains(frame_);
-        hashStack_.push_back(contentHash_);
+        hashStack_.push_back(hashBefore_);
     }
     pushBlock(Block::World, req.where);
     options_.cameraFromWorld = transform_;

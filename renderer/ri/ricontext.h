@@ -145,7 +145,7 @@ class RiContext {
     int framesSkipped_ = 0;
     std::chrono::steady_clock::time_point lastFrameEnd_ = std::chrono::steady_clock::now();
     // A fingerprint of the requests in force (Scene::contentHash); frames restore it at their end.
-    uint64_t contentHash_ = 0;
+    uint64_t contentHash_ = 0, hashBefore_ = 0;  // hashBefore_: before the current request
     std::vector<uint64_t> hashStack_;
     uint64_t declarationsHash_ = 0;  // every Declare so far: parameter lists read by them
     ShapeCache ownShapes_;
