@@ -173,3 +173,45 @@ TEST_CASE("automatic maps are reused by the next frame when nothing they see mov
     // Per-light lookups: the shadowed light made them.
     CHECK(a.stats.lights[0].lookups > 0);
 }
+
+TEST_CASE("across a shot's frames, absolute shutter times keep a still map and re-render a "
+          "moving one") {
+    // Exporter style: frame f has Shutter f f+0.5; the blocker's keys span the whole shot.
+    auto frame = [](int f, bool blockerMoves) {
+        std::string rib = "FrameBegin " + std::to_string(f) + "\nFormat 32 32 1\nShutter " +
+                          std::to_string(f) + " " + std::to_string(f) +
+                          ".5\nProjection \"perspective\" \"fov\" [60]\n"
+                          "Translate 0 0 4\nRotate -90 1 0 0\nWorldBegin\nSurface \"matte\"\n" +
+                          "Attribute \"light\" \"shadows\" [\"on\"] \"shadowmapsize\" [256]\n"
+                          "LightSource \"distantlight\" 1 \"from\" [0 1 0] \"to\" [0 0 0]\n"
+                          "Polygon \"P\" [-2 0 -2  2 0 -2  2 0 2  -2 0 2]\nAttributeBegin\n";
+        if (blockerMoves)
+            rib += "MotionBegin [0 10]\nTranslate -1 0 0\nTranslate 1 0 0\nMotionEnd\n";
+        return rib +
+               "Polygon \"P\" [-0.1 1 -1  0.1 1 -1  0.1 1 1  -0.1 1 1]\nAttributeEnd\n"
+               "WorldEnd\nFrameEnd\n";
+    };
+    Diagnostics quiet;
+    for (bool moves : {false, true}) {
+        INFO((moves ? "moving" : "still"));
+        auto scenes = test::parseScenes(frame(3, moves) + frame(7, moves), &quiet);
+        REQUIRE(scenes.size() == 2);
+        RenderSettings settings;
+        settings.summary = false;
+        MapCache cache;
+        settings.mapCache = &cache;
+        FrameResult first = renderFrame(*scenes[0], settings, quiet);
+        cache.nextFrame();
+        FrameResult second = renderFrame(*scenes[1], settings, quiet);
+        CHECK(second.stats.lights[0].mapsReused == (moves ? 0 : 1));
+        // Frame 7 with the map of its own (a fresh cache) is the frame 7 of the sequence.
+        RenderSettings fresh = settings;
+        MapCache own;
+        fresh.mapCache = &own;
+        FrameResult alone = renderFrame(*scenes[1], fresh, quiet);
+        CHECK(test::channelSum(*second.film, 0) > 100);  // the lit floor, with a shadow
+        CHECK(test::channelSum(*alone.film, 0) == test::channelSum(*second.film, 0));
+        if (moves)
+            CHECK(test::channelSum(*first.film, 0) != test::channelSum(*second.film, 0));
+    }
+}

@@ -63,8 +63,9 @@ TEST_CASE("a good file renders with exit 0 and writes its display") {
     CHECK(json.find("\"memory_peak_bytes\"") != std::string::npos);
 }
 
-TEST_CASE("bad input: exit 1, a FILE:LINE error; the frame before it is kept, the broken one "
-          "writes nothing, and --validate-first writes neither") {
+TEST_CASE(
+    "bad input: exit 1, a FILE:LINE error; the frame before it is kept, the broken one "
+    "writes nothing, and --validate-first writes neither") {
     const std::pair<std::string, std::string> cases[] = {
         {"WorldBegin\n\"unterminated", "in.rib:11: error"},
         {"WorldBegin\nColor [1 0 0\nWorldEnd", "in.rib:11: error"},
@@ -210,8 +211,8 @@ std::string threeFrames(const std::string &r3 = "1") {
     std::string rib = "Format 24 16 1\nPixelSamples 2 2\nProjection \"perspective\"\n";
     for (int f = 1; f <= 3; ++f) {
         std::string n = std::to_string(f);
-        rib += "FrameBegin " + n + "\nDisplay \"r." + n + ".exr\" \"file\" \"rgba\"\nShutter " +
-               n + " " + std::to_string(f + 1) + "\nTranslate 0 0 5\nWorldBegin\n" +
+        rib += "FrameBegin " + n + "\nDisplay \"r." + n + ".exr\" \"file\" \"rgba\"\nShutter " + n +
+               " " + std::to_string(f + 1) + "\nTranslate 0 0 5\nWorldBegin\n" +
                "MotionBegin [1 4]\nTranslate -1 0 0\nTranslate 2 0 0\nMotionEnd\nSphere " +
                (f == 3 ? r3 : "1") + " -1 1 360\nWorldEnd\nFrameEnd\n";
     }
@@ -232,8 +233,9 @@ const fs::file_time_type longAgo = fs::file_time_type::clock::now() - std::chron
 
 }  // namespace
 
-TEST_CASE("resuming (--resume) leaves finished frames alone and renders the missing and the changed; "
-          "a resumed sequence equals an uninterrupted one") {
+TEST_CASE(
+    "resuming (--resume) leaves finished frames alone and renders the missing and the changed; "
+    "a resumed sequence equals an uninterrupted one") {
     fs::path dir = scratch();
     auto path = [&](int f) { return dir / ("r." + std::to_string(f) + ".exr"); };
     for (int f = 1; f <= 3; ++f) fs::remove(path(f));
@@ -279,8 +281,9 @@ TEST_CASE("resuming (--resume) leaves finished frames alone and renders the miss
 }
 
 TEST_CASE("resuming with a display that cannot be written: exit 1 naming it") {
-    Run r = run("--quiet --resume in.rib",
-                "Format 8 8 1\nDisplay \"nowhere/x.exr\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n");
+    Run r =
+        run("--quiet --resume in.rib",
+            "Format 8 8 1\nDisplay \"nowhere/x.exr\" \"file\" \"rgba\"\nWorldBegin\nWorldEnd\n");
     CHECK(r.status == 1);
     CHECK(r.err.find("in.rib:2: error") != std::string::npos);
     CHECK(r.err.find("nowhere") != std::string::npos);
@@ -304,7 +307,8 @@ TEST_CASE("several files are one sequence to --frames and the summary") {
     for (int f = 1; f <= 3; ++f) {
         size_t a = rib.find("FrameBegin " + std::to_string(f));
         size_t b = rib.find("FrameEnd", a) + 9;
-        std::ofstream(dir / ("shot." + std::to_string(f) + ".rib")) << header << rib.substr(a, b - a);
+        std::ofstream(dir / ("shot." + std::to_string(f) + ".rib"))
+            << header << rib.substr(a, b - a);
         fs::remove(dir / ("r." + std::to_string(f) + ".exr"));
     }
     Run r = run("--frames 2-3 shot.1.rib shot.2.rib shot.3.rib");

@@ -12,8 +12,8 @@ namespace {
 
 // A bar 4 pixels wide over all 8 rows; its left edge at x = 4 + 8 t, from keys at t = 0 and 4
 // (one pair for the whole shot, unless `keys` says otherwise).
-std::string barRib(float open, float close, const std::string &keys = "[0 4]",
-                   float x0 = 4, float x1 = 36) {
+std::string barRib(float open, float close, const std::string &keys = "[0 4]", float x0 = 4,
+                   float x1 = 36) {
     std::ostringstream o;
     o << test::orthoHeader(48, 8, 8) << "Shutter " << open << " " << close << "\n"
       << "WorldBegin\nSurface \"constant\"\nMotionBegin " << keys << "\nTranslate " << x0
@@ -38,8 +38,9 @@ std::vector<double> alphaRow(const FrameResult &r) { return test::filmProfile(*r
 
 }  // namespace
 
-TEST_CASE("consecutive frames' streaks tile the path: no gap, no overlap, under a 360-degree "
-          "shutter") {
+TEST_CASE(
+    "consecutive frames' streaks tile the path: no gap, no overlap, under a 360-degree "
+    "shutter") {
     std::vector<double> sum(48, 0.0);
     for (int f = 0; f < 4; ++f) {
         INFO("frame " << f);
@@ -61,8 +62,9 @@ TEST_CASE("consecutive frames' streaks tile the path: no gap, no overlap, under 
     }
 }
 
-TEST_CASE("an exporter's per-frame keys past the shutter: Shutter 12 12.5 over MotionBegin "
-          "[12 13] shows half the step") {
+TEST_CASE(
+    "an exporter's per-frame keys past the shutter: Shutter 12 12.5 over MotionBegin "
+    "[12 13] shows half the step") {
     // The edge goes from 4 to 12 over [12, 13]: 4 + 8 (t - 12).
     std::vector<double> a = alphaRow(test::renderRib(barRib(12, 12.5f, "[12 13]", 4, 12)));
     double se = 0;

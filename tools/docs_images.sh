@@ -31,3 +31,8 @@ picture softshadow "$corpus/examples/features" shadows/softshadow.rib softshadow
 picture vase "$corpus/examples/scenes" vase/vase.rib vase.tif 320x240 R,G,B
 picture fisheye "$corpus/examples/scenes" fisheye/scene.rib example.tif 320x240 R,G,B
 
+# The sequence's contact sheet, through tools/movie.
+(cd "$work" && "$pen" --quiet --frames 1-6 "$here/scenes/sequence/orbit.rib" &&
+    "$here/tools/movie" --frame-numbers --sheet "$work/sheet.png" orbit.000[1-6].exr > /dev/null &&
+    oiiotool --nosoftwareattrib "$work/sheet.png" --eraseattrib ".*" -o "$out/orbit_sheet.png")
+echo "docs/images/orbit_sheet.png"

@@ -3,8 +3,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -203,7 +203,9 @@ int main(int argc, char **argv) {
     GeometryCache geometry;  // static ray-tracing geometry, reused by the next frame
     settings.geometryCache = &geometry;
     // The sequence's length for the progress bar: what --frames names, or one frame per file.
-    long long count = frameList ? frameList->count() : files.size() > 1 ? (long long)files.size() : -1;
+    long long count = frameList          ? frameList->count()
+                      : files.size() > 1 ? (long long)files.size()
+                                         : -1;
     int index = 0;
     double renderSeconds = 0;
     std::set<int> found;
@@ -272,13 +274,15 @@ int main(int argc, char **argv) {
     sequence.memoryPeakBytes = peakResidentBytes();
     if (!writeStats(statsFile, frames, sequence) || failed) return 1;
     if (frameList) {
-        std::vector<int> missing = frameList->missing([&](int f) { return found.count(f) > 0; }, 11);
+        std::vector<int> missing =
+            frameList->missing([&](int f) { return found.count(f) > 0; }, 11);
         if (!missing.empty()) {
             std::string list;
             for (size_t i = 0; i < std::min<size_t>(missing.size(), 10); ++i)
                 list += (i ? ", " : "") + std::to_string(missing[i]);
             if (missing.size() > 10) list += ", ...";
-            std::fprintf(stderr, "penumbra: --frames: no input file holds frame %s\n", list.c_str());
+            std::fprintf(stderr, "penumbra: --frames: no input file holds frame %s\n",
+                         list.c_str());
             return 2;
         }
     }

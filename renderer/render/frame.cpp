@@ -229,9 +229,9 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                         std::snprintf(left + n, sizeof left - size_t(n), ", sequence %.0fs left",
                                       rest);
                     }
-                    std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ",
-                                 frameOf, width, std::string(size_t(filled), '#').c_str(), done,
-                                 bucketCount, el, left);
+                    std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ", frameOf,
+                                 width, std::string(size_t(filled), '#').c_str(), done, bucketCount,
+                                 el, left);
                     if (done == bucketCount) std::fprintf(stderr, "\n");
                 }
             }

@@ -21,7 +21,7 @@ Vec3 reflectorViewpoint(const Scene &scene, const std::vector<size_t> &members, 
     std::vector<Vec3> pts;  // never empty: every primitive has samples
     for (size_t m : members) {
         std::vector<Vec3> w = worldSamples(scene.primitives[m], scene.options.shutterOpen,
-                                            scene.options.shutterClose);
+                                           scene.options.shutterClose);
         pts.insert(pts.end(), w.begin(), w.end());
     }
     Vec3 lo(1e30f), hi(-1e30f);

@@ -30,9 +30,8 @@ void printSummary(const FrameStats &stats, const Options &options, const Sequenc
     char of[48] = "";  // "(3/24) " in a sequence of known length
     if (seq.count > 1) std::snprintf(of, sizeof of, "(%d/%lld) ", seq.index, seq.count);
     std::fprintf(stderr, "penumbra: frame %d: %s%dx%d, %llu grids, %llu micropolygons, %.2fs\n",
-                 stats.frame, of, options.xres, options.yres,
-                 (unsigned long long)stats.grids, (unsigned long long)stats.micropolygons,
-                 stats.total);
+                 stats.frame, of, options.xres, options.yres, (unsigned long long)stats.grids,
+                 (unsigned long long)stats.micropolygons, stats.total);
 }
 
 // Whether anything in the frame traces rays: the ray tracer itself, a light shadowed by rays,
@@ -81,8 +80,8 @@ DisplaySpec frameDisplay(const Options &options, int frame, size_t d,
     std::string type = displayTypeForName(display.name);
     // A depth display stays one (a float TIFF), a deep one stays deep in an .exr; an image
     // takes the format -o names.
-    bool keep = isDepthDisplayType(display.type) ||
-                (isDeepDisplayType(display.type) && type == "openexr");
+    bool keep =
+        isDepthDisplayType(display.type) || (isDeepDisplayType(display.type) && type == "openexr");
     if (!type.empty() && !keep) display.type = type;
     return display;
 }

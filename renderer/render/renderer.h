@@ -18,9 +18,9 @@ class GeometryCache;
 
 // Where a frame stands in the sequence the command renders, for the progress bar and summary.
 struct SequencePosition {
-    int index = 1;              // this frame is the index-th rendered
-    long long count = -1;       // frames to render, when known (-1: not known while streaming)
-    double secondsPerFrame = 0; // the mean of the frames rendered before it
+    int index = 1;               // this frame is the index-th rendered
+    long long count = -1;        // frames to render, when known (-1: not known while streaming)
+    double secondsPerFrame = 0;  // the mean of the frames rendered before it
 };
 
 struct RenderSettings {

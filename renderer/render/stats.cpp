@@ -55,8 +55,7 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
           << ", \"reflection_maps\": " << f.reflectionMaps
           << ", \"procedurals_read\": " << f.proceduralsRead
           << ", \"procedurals_unread\": " << f.proceduralsUnread
-          << ", \"shapes_reused\": " << f.shapesReused
-          << ", \"sample_test_efficiency\": " << eff;
+          << ", \"shapes_reused\": " << f.shapesReused << ", \"sample_test_efficiency\": " << eff;
         uint64_t rays = f.rays[0] + f.rays[1] + f.rays[2] + f.rays[3];
         if (rays > 0)
             o << ", \"rays\": {\"camera\": " << f.rays[0] << ", \"shadow\": " << f.rays[1]
@@ -119,8 +118,8 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
         for (size_t i = 0; i < sequence->resumed.size(); ++i)
             o << (i ? ", " : "") << sequence->resumed[i];
         o << "], \"frames_skipped\": " << sequence->skipped
-          << ", \"wall_s\": " << sequence->wallSeconds << ", \"s_per_frame\": "
-          << (frames.empty() ? 0.0 : frameSeconds / double(frames.size()))
+          << ", \"wall_s\": " << sequence->wallSeconds
+          << ", \"s_per_frame\": " << (frames.empty() ? 0.0 : frameSeconds / double(frames.size()))
           << ", \"memory_peak_bytes\": " << sequence->memoryPeakBytes << ", \"outputs\": {";
         for (size_t i = 0; i < sequence->outputs.size(); ++i) {
             o << (i ? ", " : "") << "\"" << sequence->outputs[i].first << "\": [";

@@ -42,16 +42,17 @@ struct FrameStats {
 
 // A sequence as the command ran it: what it rendered, what it found done, what it cost.
 struct SequenceStats {
-    int inputs = 0;                   // RIB files read
-    std::vector<int> resumed;         // frames --resume found finished and left alone
+    int inputs = 0;            // RIB files read
+    std::vector<int> resumed;  // frames --resume found finished and left alone
     // Every frame rendered or found finished, with its images (display names, in order).
     std::vector<std::pair<int, std::vector<std::string>>> outputs;
-    int skipped = 0;                  // frames --frames left out
-    double wallSeconds = 0;           // from start to the last frame written
+    int skipped = 0;         // frames --frames left out
+    double wallSeconds = 0;  // from start to the last frame written
     uint64_t memoryPeakBytes = 0;
 };
 
-std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats *sequence = nullptr);
+std::string statsJson(const std::vector<FrameStats> &frames,
+                      const SequenceStats *sequence = nullptr);
 uint64_t peakResidentBytes();
 
 }  // namespace penumbra

@@ -17,7 +17,8 @@ class FrameList {
     long long count() const;
     static constexpr long long MaxCounted = 1000000;
     // The list's frames for which `found` is false, in order, up to `limit` of them.
-    template <typename Found> std::vector<int> missing(Found found, size_t limit) const {
+    template <typename Found>
+    std::vector<int> missing(Found found, size_t limit) const {
         std::vector<int> out;
         forEach([&](int f) {
             if (!found(f)) out.push_back(f);
@@ -28,7 +29,8 @@ class FrameList {
 
   private:
     // Calls visit(frame) for every frame in order, once each, while it returns true.
-    template <typename Visit> void forEach(Visit visit) const {
+    template <typename Visit>
+    void forEach(Visit visit) const {
         for (size_t i = 0; i < ranges_.size(); ++i)
             for (long long f = ranges_[i].first; f <= ranges_[i].last; f += ranges_[i].step) {
                 bool earlier = false;  // named by an earlier item of the list

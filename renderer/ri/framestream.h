@@ -19,7 +19,7 @@
 namespace penumbra {
 
 struct FrameStreamSettings {
-    std::vector<std::string> files;  // read in order, one sequence; "-" is standard input
+    std::vector<std::string> files;   // read in order, one sequence; "-" is standard input
     std::optional<FrameList> frames;  // --frames
     size_t capacity = 1;              // frames parsed ahead of the one rendering
     // --validate-first: parse everything before handing on any job, so that bad input

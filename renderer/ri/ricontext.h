@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "renderer/geometry/builders.h"
-#include "renderer/rib/parser.h"
 #include "renderer/ri/conditions.h"
-#include "renderer/scene/declarations.h"
 #include "renderer/ri/framelist.h"
 #include "renderer/ri/shapecache.h"
+#include "renderer/rib/parser.h"
+#include "renderer/scene/declarations.h"
 #include "renderer/scene/scene.h"
 #include "renderer/util/diagnostics.h"
 

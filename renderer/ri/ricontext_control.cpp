@@ -4,9 +4,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "renderer/rib/args.h"
 #include "renderer/ri/conditions.h"
 #include "renderer/ri/ricontext.h"
+#include "renderer/rib/args.h"
 
 namespace penumbra {
 

@@ -8,8 +8,8 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include "renderer/geometry/subdivision.h"
-#include "renderer/rib/args.h"
 #include "renderer/ri/ricontext.h"
+#include "renderer/rib/args.h"
 #include "shading/envmap.h"
 
 namespace penumbra {
@@ -317,10 +317,10 @@ bool RiContext::handleTextures(const Request &req) {
         SourceLocation where = req.where;
         // Filter name and widths follow; OIIO's mipmapping does the filtering.
         if (onJob_)
-            onJob_(Job{nullptr, [=] {
-                           makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where);
-                       },
-                       out});
+            onJob_(
+                Job{nullptr,
+                    [=] { makeCubeFaceEnvironment(faces.data(), out, fov, *diagnostics, where); },
+                    out});
         return true;
     }
     return false;

@@ -9,9 +9,9 @@
 
 #include "renderer/film/filter.h"
 #include "renderer/film/output.h"
+#include "renderer/ri/ricontext.h"
 #include "renderer/rib/args.h"
 #include "renderer/scene/camera.h"
-#include "renderer/ri/ricontext.h"
 #include "shading/light.h"
 #include "shading/surface.h"
 

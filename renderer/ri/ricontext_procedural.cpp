@@ -2,10 +2,10 @@
 // were met in, and read only when the frame needs them (renderer/render/procedurals).
 #include <filesystem>
 
+#include "renderer/ri/ricontext.h"
 #include "renderer/rib/args.h"
 #include "renderer/rib/program.h"
 #include "renderer/scene/camera.h"
-#include "renderer/ri/ricontext.h"
 
 namespace penumbra {
 

@@ -5,10 +5,18 @@
 namespace penumbra {
 
 bool ShapeCache::cacheable(const std::string &request) {
-    static const std::set<std::string> names = {
-        "Sphere",  "Cylinder",       "Cone",          "Disk",
-        "Paraboloid", "Hyperboloid", "Torus",         "Polygon",
-        "GeneralPolygon", "PointsPolygons", "PointsGeneralPolygons", "SubdivisionMesh"};
+    static const std::set<std::string> names = {"Sphere",
+                                                "Cylinder",
+                                                "Cone",
+                                                "Disk",
+                                                "Paraboloid",
+                                                "Hyperboloid",
+                                                "Torus",
+                                                "Polygon",
+                                                "GeneralPolygon",
+                                                "PointsPolygons",
+                                                "PointsGeneralPolygons",
+                                                "SubdivisionMesh"};
     return names.count(request) > 0;
 }
 
