@@ -174,8 +174,9 @@ TEST_CASE("automatic maps are reused by the next frame when nothing they see mov
     CHECK(a.stats.lights[0].lookups > 0);
 }
 
-TEST_CASE("across a shot's frames, absolute shutter times keep a still map and re-render a "
-          "moving one") {
+TEST_CASE(
+    "across a shot's frames, absolute shutter times keep a still map and re-render a "
+    "moving one") {
     // Exporter style: frame f has Shutter f f+0.5; the blocker's keys span the whole shot.
     auto frame = [](int f, bool blockerMoves) {
         std::string rib = "FrameBegin " + std::to_string(f) + "\nFormat 32 32 1\nShutter " +
@@ -211,7 +212,6 @@ TEST_CASE("across a shot's frames, absolute shutter times keep a still map and r
         FrameResult alone = renderFrame(*scenes[1], fresh, quiet);
         CHECK(test::channelSum(*second.film, 0) > 100);  // the lit floor, with a shadow
         CHECK(test::channelSum(*alone.film, 0) == test::channelSum(*second.film, 0));
-        if (moves)
-            CHECK(test::channelSum(*first.film, 0) != test::channelSum(*second.film, 0));
+        if (moves) CHECK(test::channelSum(*first.film, 0) != test::channelSum(*second.film, 0));
     }
 }

@@ -64,7 +64,7 @@ TEST_CASE("a good file renders with exit 0 and writes its display") {
 }
 
 TEST_CASE(
-    "bad input: exit 1, a FILE:LINE error; the frame before it is kept, the broken one "
+    "bad input: exit 1, a FILE:LINE error, the frame before it kept, the broken one "
     "writes nothing, and --validate-first writes neither") {
     const std::pair<std::string, std::string> cases[] = {
         {"WorldBegin\n\"unterminated", "in.rib:11: error"},
@@ -234,8 +234,8 @@ const fs::file_time_type longAgo = fs::file_time_type::clock::now() - std::chron
 }  // namespace
 
 TEST_CASE(
-    "resuming (--resume) leaves finished frames alone and renders the missing and the changed; "
-    "a resumed sequence equals an uninterrupted one") {
+    "resuming (--resume) leaves finished frames alone and renders the missing and the changed, "
+    "and a resumed sequence equals an uninterrupted one") {
     fs::path dir = scratch();
     auto path = [&](int f) { return dir / ("r." + std::to_string(f) + ".exr"); };
     for (int f = 1; f <= 3; ++f) fs::remove(path(f));

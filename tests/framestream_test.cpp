@@ -77,7 +77,7 @@ TEST_CASE("the reader stays at most its capacity of frames ahead of the renderer
     // Leaving with 195 frames unread stops the reader (the destructor must not hang).
 }
 
-TEST_CASE("a parse error comes after the frames before it; --validate-first gives none") {
+TEST_CASE("a parse error comes after the frames before it, and with --validate-first before any") {
     test::Scratch dir("framestream-error");
     std::string rib = frames(1, 2) + "FrameBegin 3\nWorldBegin\nSphere 1 -1 1 nan\nWorldEnd\n";
     std::ofstream(dir.path("bad.rib")) << rib;
