@@ -81,6 +81,121 @@ bool parseInt(const char *s, long long *out) {
     return true;
 }
 
+// What the command line asks of a sequence, beside the render settings.
+struct SequenceRequest {
+    std::vector<std::string> files;  // one sequence, in order
+    std::string statsFile;
+    std::optional<FrameList> frames;
+    bool resume = false, validateFirst = false;
+};
+
+// Renders the sequence frame by frame as it is parsed (the next frame parsing meanwhile);
+// returns the exit status.
+int renderSequence(const SequenceRequest &request, RenderSettings settings,
+                   Diagnostics &diagnostics) {
+    auto started = std::chrono::steady_clock::now();
+    // Frames render as they are parsed, the next one parsing meanwhile (renderer/ri).
+    FrameStreamSettings input;
+    input.files = request.files;
+    input.frames = request.frames;
+    input.validateFirst = request.validateFirst;
+    std::vector<FrameStats> frames;
+    SequenceStats sequence;
+    sequence.inputs = int(request.files.size());
+    MapCache maps;  // automatic shadow maps, reused by the next frame when nothing they see moved
+    settings.mapCache = &maps;
+    GeometryCache geometry;  // static ray-tracing geometry, reused by the next frame
+    settings.geometryCache = &geometry;
+    // The sequence's length for the progress bar: what --frames names, or one frame per file.
+    long long count = request.frames             ? request.frames->count()
+                      : request.files.size() > 1 ? (long long)request.files.size()
+                                                 : -1;
+    int index = 0;
+    double renderSeconds = 0;
+    std::set<int> found;
+    bool failed = false;
+    try {
+        FrameStream stream(input, diagnostics);
+        while (std::optional<Job> job = stream.next()) {
+            if (job->make) {
+                // --resume: a texture already made is left as it is.
+                std::error_code ec;
+                if (!request.resume || job->makes.empty() ||
+                    !std::filesystem::exists(job->makes, ec))
+                    job->make();
+                continue;
+            }
+            const Scene &scene = *job->scene;
+            // -o names one file: several frames need a frame field, or each would overwrite
+            // the last. Found before the first frame renders (the reader looks one frame ahead).
+            if (index == 0 && !settings.outputOverride.empty() &&
+                !hasFrameField(settings.outputOverride) && stream.moreFrames()) {
+                std::fprintf(stderr,
+                             "penumbra: error: -o %s names one file for several frames; put the "
+                             "frame number in it as # (e.g. out.####.exr) or %%04d\n",
+                             settings.outputOverride.c_str());
+                return 1;
+            }
+            ++index;
+            settings.sequence.index = index;
+            settings.sequence.count = count >= index ? count : -1;
+            settings.sequence.secondsPerFrame =
+                frames.empty() ? 0 : renderSeconds / double(frames.size());
+            // Its Displays can be written (checked before the frame, resumed or not).
+            std::vector<std::string> outputs;
+            for (size_t d = 0; d < scene.options.displays.size(); ++d) {
+                DisplaySpec display = frameDisplay(scene.options, scene.frame, d, settings);
+                checkDisplayWritable(display);
+                outputs.push_back(display.name);
+            }
+            if (request.resume && frameFinished(scene, settings)) {
+                sequence.resumed.push_back(scene.frame);
+                sequence.outputs.emplace_back(scene.frame, outputs);
+                if (settings.summary)
+                    std::fprintf(stderr, "penumbra: frame %d: finished before; left as it is\n",
+                                 scene.frame);
+                continue;
+            }
+            if (scene.options.displays.empty())
+                diagnostics.warningOnce("nodisplay", "frame " + std::to_string(scene.frame) +
+                                                         " has no Display; nothing is written");
+            frames.push_back(renderFrame(scene, settings, diagnostics).stats);
+            sequence.outputs.emplace_back(scene.frame, outputs);
+            renderSeconds += frames.back().total;
+            job.reset();  // the frame's scene is freed before the next one is taken
+            maps.nextFrame();
+            geometry.nextFrame();
+        }
+        found.insert(stream.framesFound().begin(), stream.framesFound().end());
+        sequence.skipped = stream.framesSkipped();
+    } catch (const RibError &e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        failed = true;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "penumbra: error: %s\n", e.what());
+        failed = true;
+    }
+    // The statistics hold what was done, also when a frame failed (a farm reads them).
+    sequence.wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    sequence.memoryPeakBytes = peakResidentBytes();
+    if (!writeStats(request.statsFile, frames, sequence) || failed) return 1;
+    if (request.frames) {
+        std::vector<int> missing =
+            request.frames->missing([&](int f) { return found.count(f) > 0; }, 11);
+        if (!missing.empty()) {
+            std::string list;
+            for (size_t i = 0; i < std::min<size_t>(missing.size(), 10); ++i)
+                list += (i ? ", " : "") + std::to_string(missing[i]);
+            if (missing.size() > 10) list += ", ...";
+            std::fprintf(stderr, "penumbra: --frames: no input file holds frame %s\n",
+                         list.c_str());
+            return 2;
+        }
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
@@ -91,10 +206,8 @@ int main(int argc, char **argv) {
     if (argc > 1 && std::string(argv[1]) == "compare") return compareCommand(argc - 2, argv + 2);
     RenderSettings settings;
     settings.commit = PENUMBRA_GIT_COMMIT;
-    std::vector<std::string> files;
-    std::string statsFile;
-    std::optional<FrameList> frameList;
-    bool quiet = false, resume = false, validateFirst = false;
+    SequenceRequest request;
+    bool quiet = false;
     for (int i = 1; i < argc; ++i) {
         std::string a = argv[i];
         auto value = [&](const char *what) -> const char * {
@@ -136,29 +249,29 @@ int main(int argc, char **argv) {
                 return 2;
             }
         } else if (a == "--stats") {
-            statsFile = value("--stats");
+            request.statsFile = value("--stats");
         } else if (a == "--frames") {
             const char *list = value("--frames");
             try {
-                frameList = FrameList::parse(list);
+                request.frames = FrameList::parse(list);
             } catch (const std::invalid_argument &e) {
                 std::fprintf(stderr, "penumbra: --frames %s\n", e.what());
                 return 2;
             }
         } else if (a == "--resume") {
-            resume = true;
+            request.resume = true;
         } else if (a == "--validate-first") {
-            validateFirst = true;
+            request.validateFirst = true;
         } else if (a == "--quiet" || a == "-q") {
             quiet = true;
         } else if (a.size() > 1 && a[0] == '-') {
             std::fprintf(stderr, "penumbra: unknown option %s\n%s", a.c_str(), usage);
             return 2;
         } else {
-            files.push_back(a);
+            request.files.push_back(a);
         }
     }
-    if (files.empty()) {
+    if (request.files.empty()) {
         std::fputs(usage, stderr);
         return 2;
     }
@@ -178,9 +291,10 @@ int main(int argc, char **argv) {
         }
     }
     // An unwritable --stats file is found before any frame renders, not after the last.
-    if (!statsFile.empty() && statsFile != "-" && !std::ofstream(statsFile)) {
+    if (!request.statsFile.empty() && request.statsFile != "-" &&
+        !std::ofstream(request.statsFile)) {
         std::fprintf(stderr, "penumbra: error: cannot write --stats file %s: %s\n",
-                     statsFile.c_str(), std::strerror(errno));
+                     request.statsFile.c_str(), std::strerror(errno));
         return 1;
     }
     bool tty = isatty(STDERR_FILENO);
@@ -189,102 +303,5 @@ int main(int argc, char **argv) {
 
     Diagnostics diagnostics(&std::cerr);
     diagnostics.setQuiet(quiet);
-    auto started = std::chrono::steady_clock::now();
-    // Frames render as they are parsed, the next one parsing meanwhile (renderer/ri).
-    FrameStreamSettings input;
-    input.files = files;
-    input.frames = frameList;
-    input.validateFirst = validateFirst;
-    std::vector<FrameStats> frames;
-    SequenceStats sequence;
-    sequence.inputs = int(files.size());
-    MapCache maps;  // automatic shadow maps, reused by the next frame when nothing they see moved
-    settings.mapCache = &maps;
-    GeometryCache geometry;  // static ray-tracing geometry, reused by the next frame
-    settings.geometryCache = &geometry;
-    // The sequence's length for the progress bar: what --frames names, or one frame per file.
-    long long count = frameList          ? frameList->count()
-                      : files.size() > 1 ? (long long)files.size()
-                                         : -1;
-    int index = 0;
-    double renderSeconds = 0;
-    std::set<int> found;
-    bool failed = false;
-    try {
-        FrameStream stream(input, diagnostics);
-        while (std::optional<Job> job = stream.next()) {
-            if (job->make) {
-                // --resume: a texture already made is left as it is.
-                std::error_code ec;
-                if (!resume || job->makes.empty() || !std::filesystem::exists(job->makes, ec))
-                    job->make();
-                continue;
-            }
-            const Scene &scene = *job->scene;
-            // -o names one file: several frames need a frame field, or each would overwrite
-            // the last. Found before the first frame renders (the reader looks one frame ahead).
-            if (index == 0 && !settings.outputOverride.empty() &&
-                !hasFrameField(settings.outputOverride) && stream.moreFrames()) {
-                std::fprintf(stderr,
-                             "penumbra: error: -o %s names one file for several frames; put the "
-                             "frame number in it as # (e.g. out.####.exr) or %%04d\n",
-                             settings.outputOverride.c_str());
-                return 1;
-            }
-            ++index;
-            settings.sequence.index = index;
-            settings.sequence.count = count >= index ? count : -1;
-            settings.sequence.secondsPerFrame =
-                frames.empty() ? 0 : renderSeconds / double(frames.size());
-            for (size_t d = 0; d < scene.options.displays.size(); ++d)
-                checkDisplayWritable(frameDisplay(scene.options, scene.frame, d, settings));
-            std::vector<std::string> outputs;
-            for (size_t d = 0; d < scene.options.displays.size(); ++d)
-                outputs.push_back(frameDisplay(scene.options, scene.frame, d, settings).name);
-            if (resume && frameFinished(scene, settings)) {
-                sequence.resumed.push_back(scene.frame);
-                sequence.outputs.emplace_back(scene.frame, outputs);
-                if (settings.summary)
-                    std::fprintf(stderr, "penumbra: frame %d: finished before; left as it is\n",
-                                 scene.frame);
-                continue;
-            }
-            if (scene.options.displays.empty())
-                diagnostics.warningOnce("nodisplay", "frame " + std::to_string(scene.frame) +
-                                                         " has no Display; nothing is written");
-            frames.push_back(renderFrame(scene, settings, diagnostics).stats);
-            sequence.outputs.emplace_back(scene.frame, outputs);
-            renderSeconds += frames.back().total;
-            job.reset();  // the frame's scene is freed before the next one is taken
-            maps.nextFrame();
-            geometry.nextFrame();
-        }
-        found.insert(stream.framesFound().begin(), stream.framesFound().end());
-        sequence.skipped = stream.framesSkipped();
-    } catch (const RibError &e) {
-        std::fprintf(stderr, "%s\n", e.what());
-        failed = true;
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "penumbra: error: %s\n", e.what());
-        failed = true;
-    }
-    // The statistics hold what was done, also when a frame failed (a farm reads them).
-    sequence.wallSeconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    sequence.memoryPeakBytes = peakResidentBytes();
-    if (!writeStats(statsFile, frames, sequence) || failed) return 1;
-    if (frameList) {
-        std::vector<int> missing =
-            frameList->missing([&](int f) { return found.count(f) > 0; }, 11);
-        if (!missing.empty()) {
-            std::string list;
-            for (size_t i = 0; i < std::min<size_t>(missing.size(), 10); ++i)
-                list += (i ? ", " : "") + std::to_string(missing[i]);
-            if (missing.size() > 10) list += ", ...";
-            std::fprintf(stderr, "penumbra: --frames: no input file holds frame %s\n",
-                         list.c_str());
-            return 2;
-        }
-    }
-    return 0;
+    return renderSequence(request, settings, diagnostics);
 }
