@@ -53,7 +53,7 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
 SampleSettings sampleSettings(const Options &options, const Camera &camera, uint64_t seed,
                               int frame, Diagnostics &diagnostics) {
     SampleSettings sampling;
-    if (options.sampler == "sobol") {
+    if (options.sampler == SamplerKind::Sobol) {
         if (sobolSupports(options.pixelSamplesX, options.pixelSamplesY))
             sampling.sampler = SamplerKind::Sobol;
         else

@@ -236,10 +236,14 @@ bool RiContext::handleOptions(const Request &req) {
             o.depthFilter = DepthFilter::Average;
         else if (!df.empty())
             throw RibError(req.where, "Hider: unknown depthfilter \"" + df + "\"");
-        o.sampler = p.getString("sampler", o.sampler);
-        if (o.sampler != "stratified" && o.sampler != "sobol")
+        std::string sampler = p.getString("sampler", "");
+        if (sampler == "sobol")
+            o.sampler = SamplerKind::Sobol;
+        else if (sampler == "stratified")
+            o.sampler = SamplerKind::Stratified;
+        else if (!sampler.empty())
             throw RibError(req.where,
-                           "Hider: unknown sampler \"" + o.sampler + "\" (stratified or sobol)");
+                           "Hider: unknown sampler \"" + sampler + "\" (stratified or sobol)");
         return true;
     }
     if (n == "DepthOfField") {

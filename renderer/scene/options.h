@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "renderer/hider/depthfilter.h"
+#include "renderer/sampling/samples.h"
 #include "renderer/scene/declarations.h"
 #include "renderer/scene/transform.h"
 #include "renderer/util/diagnostics.h"
@@ -66,7 +67,7 @@ struct Options {
     bool jitter = true;
     bool tiledTime = false;  // set by the renderer for time-sampled depth maps (SampleSettings)
     DepthFilter depthFilter = DepthFilter::Min;
-    std::string sampler = "stratified";
+    SamplerKind sampler = SamplerKind::Stratified;
     HiderKind hider = HiderKind::Hidden;
     // Option "trace": the deepest a chain of reflected or refracted rays goes, and the distance
     // a ray leaving a surface skips (on top of a small relative offset) so it does not meet it.
