@@ -36,15 +36,22 @@ double coverage(int px, double open, double close, double a, double b) {
 
 std::vector<double> alphaRow(const FrameResult &r) { return test::filmProfile(*r.film, 3, 0); }
 
+// Renders with the hider of the section being run (both hiders see the same time).
+FrameResult render(const std::string &rib, HiderKind hider) {
+    return test::renderRib(rib, 2, 0, hider);
+}
+
 }  // namespace
 
 TEST_CASE(
     "consecutive frames' streaks tile the path: no gap, no overlap, under a 360-degree "
-    "shutter") {
+    "shutter, in both hiders") {
+    HiderKind hider = GENERATE(HiderKind::Hidden, HiderKind::RayTrace);
+    INFO(test::hiderName(hider));
     std::vector<double> sum(48, 0.0);
     for (int f = 0; f < 4; ++f) {
         INFO("frame " << f);
-        std::vector<double> a = alphaRow(test::renderRib(barRib(float(f), float(f + 1))));
+        std::vector<double> a = alphaRow(render(barRib(float(f), float(f + 1)), hider));
         double se = 0;
         for (int px = 0; px < 48; ++px) {
             double want = coverage(px, f, f + 1, 4, 8);
@@ -64,9 +71,11 @@ TEST_CASE(
 
 TEST_CASE(
     "an exporter's per-frame keys past the shutter: Shutter 12 12.5 over MotionBegin "
-    "[12 13] shows half the step") {
+    "[12 13] shows half the step, in both hiders") {
+    HiderKind hider = GENERATE(HiderKind::Hidden, HiderKind::RayTrace);
+    INFO(test::hiderName(hider));
     // The edge goes from 4 to 12 over [12, 13]: 4 + 8 (t - 12).
-    std::vector<double> a = alphaRow(test::renderRib(barRib(12, 12.5f, "[12 13]", 4, 12)));
+    std::vector<double> a = alphaRow(render(barRib(12, 12.5f, "[12 13]", 4, 12), hider));
     double se = 0;
     for (int px = 0; px < 48; ++px) {
         double want = coverage(px, 12, 12.5, 4 - 8 * 12, 8);
@@ -79,10 +88,13 @@ TEST_CASE(
     CHECK(a[12] == 0);
 }
 
-TEST_CASE("a closed shutter inside a shot's keys shows the primitive where it is then") {
-    // Keys [0 100] carry the edge from 0 to 100; at t = 50 it is at 50 (not held at t = 0).
-    std::vector<double> a =
-        alphaRow(test::renderRib(barRib(25, 25, "[0 100]", 0, 40)));  // edge at 0.4 * 25 = 10
+TEST_CASE(
+    "a closed shutter inside a shot's keys shows the primitive where it is then, in both "
+    "hiders") {
+    HiderKind hider = GENERATE(HiderKind::Hidden, HiderKind::RayTrace);
+    INFO(test::hiderName(hider));
+    // Keys [0 100] carry the edge from 0 to 40; at t = 25 it is at 10 (not held at t = 0).
+    std::vector<double> a = alphaRow(render(barRib(25, 25, "[0 100]", 0, 40), hider));
     for (int px = 0; px < 48; ++px) CHECK(a[px] == Approx(px >= 10 && px < 14 ? 1 : 0));
 }
 
