@@ -178,10 +178,10 @@ if(BUILD_TESTING)
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 mode)
     list(GET parts 1 title)
-    add_test(NAME "farm:${title}"
+    add_test(NAME "cli:farm: ${title}"
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_farm.sh $<TARGET_FILE:penumbra>
         ${CMAKE_CURRENT_SOURCE_DIR} ${mode})
-    set_tests_properties("farm:${title}" PROPERTIES TIMEOUT 300 LABELS farm
+    set_tests_properties("cli:farm: ${title}" PROPERTIES TIMEOUT 300 LABELS farm
       RESOURCE_LOCK slurm SKIP_RETURN_CODE 77)
   endforeach()
 endif()

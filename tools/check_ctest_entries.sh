@@ -7,7 +7,7 @@ tests="$1" build="$2"
 # (Catch2 exits with the number of test cases it listed.)
 names=$({ "$tests" --list-test-names-only || true; } | sed 's/^ *//' | sort -u)
 orphans=$(ctest --test-dir "$build" -N | sed -n 's/^ *Test *#[0-9]*: //p' | while read -r t; do
-    case "$t" in corpus:* | paper:* | cli:* | farm:*) continue ;; esac
+    case "$t" in corpus:* | paper:* | cli:*) continue ;; esac
     printf '%s\n' "$names" | grep -xF -- "$t" > /dev/null || echo "$t"
 done)
 if [ -n "$orphans" ]; then

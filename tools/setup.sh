@@ -45,7 +45,7 @@ case "$mode" in
         ;;
     test)
         ctest --test-dir build --output-on-failure -j "$(nproc)"
-        sanitized -E '^(corpus|paper|farm):'
+        sanitized -E '^(corpus|paper|cli:farm):'
         ;;
     sanitize)
         sanitized

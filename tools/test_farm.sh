@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The farm tests (ctest entries "farm:..."): tools/farm against a real one-node Slurm cluster
+# The farm tests (ctest entries "cli:farm: ..."): tools/farm against a real one-node Slurm cluster
 # started on this machine by ../shared/farm/start.sh.
 #   tools/test_farm.sh PENUMBRA SOURCE_DIR CASE
 # CASE: identical   a 6-frame shot through `tools/farm submit --wait` equals a local render
