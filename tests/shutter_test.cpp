@@ -36,6 +36,19 @@ double coverage(int px, double open, double close, double a, double b) {
 
 std::vector<double> alphaRow(const FrameResult &r) { return test::filmProfile(*r.film, 3, 0); }
 
+// The RMS error of a row of alpha against coverage(px, open, close, a, b); checks that the
+// columns the bar never reaches stay empty.
+double coverageError(const std::vector<double> &alpha, double open, double close, double a,
+                     double b) {
+    double se = 0;
+    for (int px = 0; px < int(alpha.size()); ++px) {
+        double want = coverage(px, open, close, a, b);
+        se += (alpha[px] - want) * (alpha[px] - want);
+        if (want == 0) CHECK(alpha[px] == 0);
+    }
+    return std::sqrt(se / double(alpha.size()));
+}
+
 // Renders with the hider of the section being run (both hiders see the same time).
 FrameResult render(const std::string &rib, HiderKind hider) {
     return test::renderRib(rib, 2, 0, hider);
@@ -52,15 +65,9 @@ TEST_CASE(
     for (int f = 0; f < 4; ++f) {
         INFO("frame " << f);
         std::vector<double> a = alphaRow(render(barRib(float(f), float(f + 1)), hider));
-        double se = 0;
-        for (int px = 0; px < 48; ++px) {
-            double want = coverage(px, f, f + 1, 4, 8);
-            se += (a[px] - want) * (a[px] - want);
-            sum[px] += a[px];
-            // Outside this frame's stretch of the path nothing is drawn at all.
-            if (want == 0) CHECK(a[px] == 0);
-        }
-        CHECK(std::sqrt(se / 48) < 0.02);
+        // Outside this frame's stretch of the path nothing is drawn at all.
+        CHECK(coverageError(a, f, f + 1, 4, 8) < 0.02);
+        for (int px = 0; px < 48; ++px) sum[px] += a[px];
     }
     // Every column inside the path is covered for 4 / 8 of a time unit, whichever frame saw it.
     for (int px = 8; px < 36; ++px) {
@@ -76,13 +83,7 @@ TEST_CASE(
     INFO(test::hiderName(hider));
     // The edge goes from 4 to 12 over [12, 13]: 4 + 8 (t - 12).
     std::vector<double> a = alphaRow(render(barRib(12, 12.5f, "[12 13]", 4, 12), hider));
-    double se = 0;
-    for (int px = 0; px < 48; ++px) {
-        double want = coverage(px, 12, 12.5, 4 - 8 * 12, 8);
-        se += (a[px] - want) * (a[px] - want);
-        if (want == 0) CHECK(a[px] == 0);
-    }
-    CHECK(std::sqrt(se / 48) < 0.02);
+    CHECK(coverageError(a, 12, 12.5, 4 - 8 * 12, 8) < 0.02);
     // The bar's far edge reaches 12 at the close, not the 20 of the key at 13.
     CHECK(a[11] > 0.05);
     CHECK(a[12] == 0);
