@@ -329,3 +329,17 @@ TEST_CASE("a frame's content hash covers its own requests and those outside fram
     CHECK(hashes("# a comment\nFormat 8 8 1\n\n" + a + b) == base);
     CHECK(hashes("Format 8 9 1\n" + a + b)[1] != base[1]);
 }
+
+TEST_CASE("PixelVariance and maxsamples are read, and bad values are FILE:LINE errors") {
+    Diagnostics quiet;
+    auto scenes = parseScenes(
+        "PixelVariance 0.001\nHider \"hidden\" \"int maxsamples\" [64]\n"
+        "WorldBegin\nWorldEnd\n",
+        &quiet);
+    REQUIRE(scenes.size() == 1);
+    CHECK(scenes[0]->options.pixelVariance == Approx(0.001f));
+    CHECK(scenes[0]->options.maxSamples == 64);
+    CHECK(parseErrorAt("Format 8 8 1\nPixelVariance -1\n") == "test.rib:2");
+    CHECK(parseErrorAt("Hider \"raytrace\" \"int maxsamples\" [0]\n") == "test.rib:1");
+    CHECK(parseErrorAt("Hider \"hidden\" \"int maxsamples\" [2.5]\n") == "test.rib:1");
+}

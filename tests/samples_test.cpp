@@ -129,3 +129,41 @@ TEST_CASE("every half and quarter of a pixel holds times spread evenly over the 
         }
     }
 }
+
+TEST_CASE("Sobol batches refine the strata: four batches of 4x4 hold one sample per 8x8 cell") {
+    // Adaptive sampling's batches are successive blocks of one sequence: each block keeps the
+    // hider's one-per-stratum layout, and together they stratify at the finer level.
+    std::vector<SampleSet> batches(4);
+    for (int b = 0; b < 4; ++b) {
+        SampleSettings s;
+        s.sampler = SamplerKind::Sobol;
+        s.nx = s.ny = 4;
+        s.motion = true;
+        s.shutterClose = 1;
+        s.lens = true;
+        s.seed = 5;
+        s.batch = b;
+        generateSamples(s, PixelRect{0, 0, 3, 2}, batches[b]);
+        CHECK(batches[b].batch == b);
+    }
+    for (int py = 0; py < 2; ++py)
+        for (int px = 0; px < 3; ++px) {
+            std::set<int> cells, times;
+            for (const SampleSet &S : batches) {
+                size_t base = S.pixelIndex(px, py) * 16;
+                std::set<int> lens, strata;
+                for (size_t k = base; k < base + 16; ++k) {
+                    cells.insert(int((S.y[k] - py) * 8) * 8 + int((S.x[k] - px) * 8));
+                    times.insert(int(S.time[k] * 64));
+                    strata.insert(int(S.time[k] * 16));
+                    lens.insert(S.lensStratum[k]);
+                    // Time-ordered: sample k of the pixel lies in time stratum k.
+                    CHECK(int(S.time[k] * 16) == int(k - base));
+                }
+                CHECK(lens.size() == 16);
+                CHECK(strata.size() == 16);
+            }
+            CHECK(cells.size() == 64);
+            CHECK(times.size() == 64);
+        }
+}

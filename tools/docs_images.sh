@@ -36,3 +36,15 @@ picture fisheye "$corpus/examples/scenes" fisheye/scene.rib example.tif 320x240 
     "$here/tools/movie" --frame-numbers --sheet "$work/sheet.png" orbit.000[1-6].exr > /dev/null &&
     oiiotool --nosoftwareattrib "$work/sheet.png" --eraseattrib ".*" -o "$out/orbit_sheet.png")
 echo "docs/images/orbit_sheet.png"
+
+# Adaptive sampling on figure 4: the image, and where its samples went (samplecount, magma from
+# PixelSamples 4x4 = 16 to the 256 maximum).
+(cd "$work" && sed -e 's/^PixelSamples .*/PixelSamples 4 4\nPixelVariance 3.6e-5\nHider "hidden" "string sampler" "sobol"/' \
+    -e 's/^Display .*/Display "fig4.png" "png" "rgba"\nDisplay "+fig4_count.exr" "openexr" "float samplecount"/' \
+    "$here/scenes/paper/fig4_depth_of_field.rib" > fig4_adaptive.rib &&
+    "$pen" --quiet fig4_adaptive.rib &&
+    oiiotool --nosoftwareattrib fig4.png --eraseattrib ".*" --ch R,G,B --resize 320x240 -d uint8 \
+        -o "$out/fig4_adaptive.png" &&
+    oiiotool --nosoftwareattrib fig4_count.exr --ch 0 --subc 16 --divc 240 --clamp:min=0:max=1 \
+        --colormap magma --resize 320x240 -d uint8 -o "$out/fig4_samplecount.png")
+echo "docs/images/fig4_adaptive.png docs/images/fig4_samplecount.png"

@@ -17,7 +17,8 @@ PixelRect Film::sampleRect(const PixelRect &p) const {
     return {p.x0 - mx, p.y0 - my, p.x1 + mx, p.y1 + my};
 }
 
-void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRect &pixels) {
+void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRect &pixels,
+                      const float *weights) {
     const int F = floatsPerPixel();
     const int W = pixels.width(), H = pixels.height();
     // Splat every sample into the bucket's pixels whose filter reaches it; each pixel sums its
@@ -36,9 +37,10 @@ void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRec
         const float *c = &R.color[3 * s];
         const float a = R.alpha[s], z = R.depth[s];
         const float *aov = R.values.data() + s * size_t(A);
+        const float scale = weights ? weights[s] : 1.0f;
         for (int py = py0; py <= py1; ++py)
             for (int px = px0; px <= px1; ++px) {
-                float w = filter_.weight(sx - (px + 0.5f), sy - (py + 0.5f));
+                float w = scale * filter_.weight(sx - (px + 0.5f), sy - (py + 0.5f));
                 if (w == 0) continue;
                 size_t p = size_t(py - pixels.y0) * W + (px - pixels.x0);
                 float *out = &sum[p * F];

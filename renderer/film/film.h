@@ -18,9 +18,15 @@ struct DeepSample {
 class Film {
   public:
     Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout);
-    // Filters what the samples of one bucket saw into the pixels of `pixels`.
-    void addSamples(const SampleSet &samples, const SampleResults &results,
-                    const PixelRect &pixels);
+    // Filters what the samples of one bucket saw into the pixels of `pixels`. With `weights`
+    // (per sample), each sample's filter weight is scaled by it: adaptive sampling weighs a
+    // sample by the inverse of its pixel's sample density, so the filter keeps its shape.
+    void addSamples(const SampleSet &samples, const SampleResults &results, const PixelRect &pixels,
+                    const float *weights = nullptr);
+    // Sets one float of a pixel's output variables (values the sampler, not the shaders, knows).
+    void setAov(int x, int y, int offset, float value) {
+        data_[(size_t(y) * xres_ + x) * floatsPerPixel() + 5 + offset] = value;
+    }
     // Samples a bucket needs: its pixels grown by the filter radius.
     PixelRect sampleRect(const PixelRect &pixels) const;
     int width() const { return xres_; }

@@ -162,7 +162,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         int py0 = std::max(y0, int(std::floor(b.lo.y))),
             py1 = std::min(y1, int(std::floor(b.hi.y)));
         for (int py = py0; py <= py1; ++py)
-            for (int px = px0; px <= px1; ++px) visit(S.pixelIndex(px, py) * N);
+            for (int px = px0; px <= px1; ++px)
+                if (size_t p = S.pixelIndex(px, py); S.isActive(p)) visit(p * N);
     };
 
     // Lens shift of each lens stratum: its lens-space bound times the range of w.
@@ -302,6 +303,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             for (int px = px0; px <= x1; ++px) {
                 int sx0 = std::clamp(int((box.lo.x - px) * nx), 0, nx - 1);
                 int sx1 = std::clamp(int((box.hi.x - px) * nx), 0, nx - 1);
+                if (!S.isActive(S.pixelIndex(px, py))) continue;
                 size_t base = S.pixelIndex(px, py) * N;
                 for (int sy = sy0; sy <= sy1; ++sy)
                     for (int sx = sx0; sx <= sx1; ++sx) {

@@ -240,62 +240,12 @@ class CameraRays : public VisibilityMethod {
     CameraRays(const RayTracer &tracer, const FrameContext &frame)
         : tracer_(tracer), frame_(frame) {}
 
-    void renderBucket(const Bucket &, const SampleSet &S, SampleResults &results) override {
-        auto t0 = Clock::now();
-        const Camera &camera = frame_.camera;
-        size_t n = S.size();
-        int N = S.perPixel;
-        // A pixel's footprint per unit of distance (perspective) or its width (orthographic).
-        float pixel = 1 / (camera.screenScale * camera.rasterPerScreenX());
-        bool perspective = camera.projection == ProjectionKind::Perspective;
-        std::vector<RayTracer::Path> paths(n);
-        for (size_t s = 0; s < n; ++s) {
-            size_t p = s / N;
-            int px = S.rect.x0 + int(p % size_t(S.rect.width())),
-                py = S.rect.y0 + int(p / size_t(S.rect.width()));
-            CameraRay r = camera.ray(Vec2(S.x[s], S.y[s]), Vec2(S.lensU[s], S.lensV[s]), S.time[s]);
-            RayTracer::Path &path = paths[s];
-            path.origin = r.origin;
-            path.dir = r.dir;
-            path.tmin = r.tmin;
-            path.tmax = r.tmax;
-            path.time = S.time[s];
-            path.depthPerT = r.depthPerT;
-            path.width = perspective ? 0 : pixel;
-            path.spread = perspective ? pixel * r.depthPerT : 0;
-            path.sampleIndex = uint32_t(s % N);
-            path.sampleSeed =
-                uint32_t(hashValues(uint64_t(frame_.scene.frame), uint64_t(uint32_t(px)),
-                                    uint64_t(uint32_t(py)), frame_.settings.seed ^ 0xd157));
+    void renderBucket(const Bucket &, BucketSampler &sampler) override {
+        while (const SampleSet *set = sampler.next()) {
+            SampleResults results;
+            trace(*set, results);
+            sampler.add(std::move(results));
         }
-        RayTracer::PathResults out;
-        tracer_.follow(int(n), paths.data(), 0, out);
-        results.reset(n, frame_.layout.aovFloats);
-        for (size_t s = 0; s < n; ++s) {
-            results.color[3 * s] = out.color[s].x;
-            results.color[3 * s + 1] = out.color[s].y;
-            results.color[3 * s + 2] = out.color[s].z;
-            results.alpha[s] = out.alpha[s];
-            results.depth[s] = out.depth[s];
-        }
-        results.values = std::move(out.values);
-        if (frame_.options.depthFilter == DepthFilter::Midpoint) {
-            // Midpoint depth (shadow passes): the mean of the two nearest opaque surfaces.
-            for (size_t s = 0; s < n; ++s) {
-                if (std::isinf(out.opaqueT[s])) continue;
-                const RayTracer::Path &p = paths[s];
-                float t1 = out.opaqueT[s], z1 = t1 * p.depthPerT;
-                RayHit second;
-                if (tracer_.scene().intersect(p.origin, p.dir,
-                                              t1 + tracer_.scene().offset(p.origin + p.dir * t1),
-                                              p.tmax, p.time, &second))
-                    results.depth[s] = 0.5f * (z1 + second.t * p.depthPerT);
-                else
-                    results.depth[s] = z1;
-            }
-        }
-        cameraRays_ += n;
-        nanos_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
     }
 
     void addStats(FrameStats &stats) const override {
@@ -304,6 +254,72 @@ class CameraRays : public VisibilityMethod {
     }
 
   private:
+    // The camera rays of a batch's pixels.
+    void trace(const SampleSet &S, SampleResults &results) {
+        auto t0 = Clock::now();
+        const Camera &camera = frame_.camera;
+        size_t n = S.size();
+        int N = S.perPixel;
+        // A pixel's footprint per unit of distance (perspective) or its width (orthographic).
+        float pixel = 1 / (camera.screenScale * camera.rasterPerScreenX());
+        bool perspective = camera.projection == ProjectionKind::Perspective;
+        // Only the pixels the batch takes: the others' samples trace nothing.
+        std::vector<uint32_t> traced;
+        traced.reserve(n);
+        for (size_t s = 0; s < n; ++s)
+            if (S.isActive(s / N)) traced.push_back(uint32_t(s));
+        std::vector<RayTracer::Path> paths(traced.size());
+        for (size_t t = 0; t < traced.size(); ++t) {
+            size_t s = traced[t], p = s / N;
+            int px = S.rect.x0 + int(p % size_t(S.rect.width())),
+                py = S.rect.y0 + int(p / size_t(S.rect.width()));
+            CameraRay r = camera.ray(Vec2(S.x[s], S.y[s]), Vec2(S.lensU[s], S.lensV[s]), S.time[s]);
+            RayTracer::Path &path = paths[t];
+            path.origin = r.origin;
+            path.dir = r.dir;
+            path.tmin = r.tmin;
+            path.tmax = r.tmax;
+            path.time = S.time[s];
+            path.depthPerT = r.depthPerT;
+            path.width = perspective ? 0 : pixel;
+            path.spread = perspective ? pixel * r.depthPerT : 0;
+            path.sampleIndex = uint32_t(S.batch * N) + uint32_t(s % N);
+            path.sampleSeed =
+                uint32_t(hashValues(uint64_t(frame_.scene.frame), uint64_t(uint32_t(px)),
+                                    uint64_t(uint32_t(py)), frame_.settings.seed ^ 0xd157));
+        }
+        RayTracer::PathResults out;
+        tracer_.follow(int(paths.size()), paths.data(), 0, out);
+        const int A = frame_.layout.aovFloats;
+        results.reset(n, A);
+        for (size_t t = 0; t < traced.size(); ++t) {
+            size_t s = traced[t];
+            results.color[3 * s] = out.color[t].x;
+            results.color[3 * s + 1] = out.color[t].y;
+            results.color[3 * s + 2] = out.color[t].z;
+            results.alpha[s] = out.alpha[t];
+            results.depth[s] = out.depth[t];
+            std::copy_n(out.values.begin() + t * size_t(A), A, results.values.begin() + s * A);
+        }
+        if (frame_.options.depthFilter == DepthFilter::Midpoint) {
+            // Midpoint depth (shadow passes): the mean of the two nearest opaque surfaces.
+            for (size_t t = 0; t < traced.size(); ++t) {
+                if (std::isinf(out.opaqueT[t])) continue;
+                const RayTracer::Path &p = paths[t];
+                float t1 = out.opaqueT[t], z1 = t1 * p.depthPerT;
+                RayHit second;
+                if (tracer_.scene().intersect(p.origin, p.dir,
+                                              t1 + tracer_.scene().offset(p.origin + p.dir * t1),
+                                              p.tmax, p.time, &second))
+                    results.depth[traced[t]] = 0.5f * (z1 + second.t * p.depthPerT);
+                else
+                    results.depth[traced[t]] = z1;
+            }
+        }
+        cameraRays_ += traced.size();
+        nanos_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    }
+
     const RayTracer &tracer_;
     const FrameContext &frame_;
     std::atomic<uint64_t> cameraRays_{0};

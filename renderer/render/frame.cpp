@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <mutex>
+#include <numeric>
 
 #include <tbb/parallel_for.h>
 
@@ -32,7 +33,9 @@ ChannelLayout layoutFor(const Options &options, Diagnostics &diagnostics) {
         }
         if (mode.find_first_not_of("rgbaz") == std::string::npos) continue;
         if (layout.find(mode)) continue;
-        int comps = standardOutputComponents(mode);
+        // The sampler's own outputs: the samples a pixel took, the variance it estimated.
+        int comps =
+            mode == "samplecount" || mode == "variance" ? 1 : standardOutputComponents(mode);
         if (comps == 0) {
             bool three = type.find("color") != std::string::npos ||
                          type.find("point") != std::string::npos ||
@@ -185,9 +188,27 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     }
     int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
     std::atomic<uint64_t> samples{0};
+    // Adaptive sampling's account: pixels by batches taken, squared estimated errors.
+    const ChannelLayout::Aov *countAov = frame.layout.find("samplecount"),
+                             *varianceAov = frame.layout.find("variance");
+    AdaptiveSettings adaptive{options.pixelVariance, options.maxSamples};
+    if (pass.depthOnly) adaptive = {};  // depth maps stay uniform (their samples are depths)
+    if (adaptive.enabled() && frame.film.hasDeepSamples()) {
+        // A deep pixel's samples each stand for an equal share of it.
+        diagnostics.warningOnce("pixelvariance:deep",
+                                "deep output samples every pixel alike; PixelVariance is ignored");
+        adaptive = {};
+    }
+    adaptive.estimateUniform = varianceAov != nullptr;
+    const int maxBatches = adaptive.maxBatches(frame.sampling.perPixel());
+    std::vector<uint64_t> histogram(size_t(maxBatches), 0);
+    double errorMax = 0;
+    std::vector<double> errorSquares;  // per bucket, summed in bucket order afterwards
+    std::mutex statsMutex;
     std::atomic<int64_t> filterNanos{0};
     std::atomic<int> bucketsDone{0};
     int bucketCount = bx * by;
+    errorSquares.assign(size_t(bucketCount), 0.0);
     std::mutex progressMutex;
     auto frameStart = Clock::now();
     tbb::parallel_for(
@@ -200,16 +221,38 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                 bucket.pixels = PixelRect{crop.x0 + i * bw, crop.y0 + j * bh,
                                           std::min(crop.x1, crop.x0 + (i + 1) * bw),
                                           std::min(crop.y1, crop.y0 + (j + 1) * bh)};
-                SampleSet set;
-                generateSamples(frame.sampling, frame.film.sampleRect(bucket.pixels), set);
-                SampleResults results;
-                method->renderBucket(bucket, set, results);
+                PixelRect rect = frame.film.sampleRect(bucket.pixels);
+                BucketSampler sampler(frame.sampling, adaptive, rect);
+                method->renderBucket(bucket, sampler);
                 auto t0 = Clock::now();
-                frame.film.addSamples(set, results, bucket.pixels);
+                frame.film.addSamples(sampler.samples(), sampler.results(), bucket.pixels,
+                                      sampler.weights());
+                // The bucket's own pixels: what they took, for the sampler's outputs and stats.
+                uint64_t taken = 0;
+                std::vector<uint64_t> bucketHistogram(histogram.size(), 0);
+                double squares = 0, largest = 0;
+                for (int py = bucket.pixels.y0; py < bucket.pixels.y1; ++py)
+                    for (int px = bucket.pixels.x0; px < bucket.pixels.x1; ++px) {
+                        size_t p = size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
+                        int count = sampler.sampleCount(p);
+                        float variance = sampler.variance(p);
+                        taken += uint64_t(count);
+                        ++bucketHistogram[size_t(count / frame.sampling.perPixel() - 1)];
+                        squares += variance;
+                        largest = std::max(largest, double(variance));
+                        if (countAov) frame.film.setAov(px, py, countAov->offset, float(count));
+                        if (varianceAov) frame.film.setAov(px, py, varianceAov->offset, variance);
+                    }
                 filterNanos +=
                     std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-                samples += uint64_t(bucket.pixels.width()) * bucket.pixels.height() *
-                           frame.sampling.perPixel();
+                samples += taken;
+                if (adaptive.enabled()) {
+                    std::lock_guard lock(statsMutex);
+                    for (size_t b = 0; b < histogram.size(); ++b)
+                        histogram[b] += bucketHistogram[b];
+                    errorSquares[size_t(b)] = squares;
+                    errorMax = std::max(errorMax, largest);
+                }
                 int done = ++bucketsDone;
                 if (settings.progress && pass.summary) {
                     std::lock_guard lock(progressMutex);
@@ -262,6 +305,15 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     stats.filter = double(filterNanos.load()) * 1e-9;
     stats.total = seconds(start, end);
     stats.samples = samples;
+    if (adaptive.enabled()) {
+        stats.adaptive.targetVariance = adaptive.variance;
+        stats.adaptive.samplesPerBatch = frame.sampling.perPixel();
+        stats.adaptive.pixelsByBatches = histogram;
+        uint64_t pixels = uint64_t(crop.width()) * uint64_t(crop.height());
+        double sum = std::accumulate(errorSquares.begin(), errorSquares.end(), 0.0);
+        stats.adaptive.estimatedRmse = pixels ? std::sqrt(sum / double(pixels)) : 0;
+        stats.adaptive.estimatedMaxError = std::sqrt(errorMax);
+    }
     stats.memoryPeakBytes = peakResidentBytes();
     stats.raytraced = frame.hider == HiderKind::RayTrace;
     for (size_t l = 0; l < scene.lights.size(); ++l) {

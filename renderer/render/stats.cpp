@@ -99,7 +99,22 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
             o << "\"maps\": {\"shadow\": " << f.shadowMaps
               << ", \"reflection\": " << f.reflectionMaps << "}";
         }
-        o << "}, \"lights\": [";
+        o << "}";
+        if (f.adaptive.targetVariance > 0) {
+            const AdaptiveStats &a = f.adaptive;
+            o << ", \"adaptive\": {\"target_variance\": " << a.targetVariance
+              << ", \"samples_per_batch\": " << a.samplesPerBatch << ", \"pixels_by_samples\": {";
+            bool any = false;
+            for (size_t b = 0; b < a.pixelsByBatches.size(); ++b) {
+                if (a.pixelsByBatches[b] == 0) continue;
+                o << (any ? ", " : "") << "\"" << (b + 1) * uint64_t(a.samplesPerBatch)
+                  << "\": " << a.pixelsByBatches[b];
+                any = true;
+            }
+            o << "}, \"estimated_rmse\": " << a.estimatedRmse
+              << ", \"estimated_max_error\": " << a.estimatedMaxError << "}";
+        }
+        o << ", \"lights\": [";
         for (size_t l = 0; l < f.lights.size(); ++l) {
             const LightStats &s = f.lights[l];
             o << (l ? ", " : "") << "{\"name\": " << jsonString(s.name) << ", \"maps\": " << s.maps

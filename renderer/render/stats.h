@@ -18,6 +18,14 @@ struct LightStats {
     double lookupSeconds = 0;
 };
 
+// Adaptive sampling (PixelVariance): where the samples went and the error they leave.
+struct AdaptiveStats {
+    double targetVariance = 0;  // 0: the frame sampled uniformly
+    int samplesPerBatch = 0;
+    std::vector<uint64_t> pixelsByBatches;            // [b]: pixels that took b + 1 batches
+    double estimatedRmse = 0, estimatedMaxError = 0;  // of the pixels' values, as estimated
+};
+
 struct FrameStats {
     int frame = 0;
     double parse = 0, dice = 0, shade = 0, hide = 0, filter = 0, output = 0, total = 0;
@@ -38,6 +46,7 @@ struct FrameStats {
     uint64_t rayGeometries = 0, rayGeometriesReused = 0, rayTriangles = 0;
     uint64_t memoryPeakBytes = 0;
     uint64_t shapesReused = 0;  // geometry requests given the previous frame's shapes
+    AdaptiveStats adaptive;
 };
 
 // A sequence as the command ran it: what it rendered, what it found done, what it cost.

@@ -1,10 +1,11 @@
 // The seam between a frame and the way it finds what each sample sees: a bucket's samples go in,
-// sample results come out. REYES (split, dice, shade, hide) and the ray tracer are the two
-// implementations; the film takes their results alike.
+// batch by batch (adaptive sampling asks for more where pixels vary), sample results come out.
+// REYES (split, dice, shade, hide) and the ray tracer are the two implementations; the film takes
+// their results alike.
 #pragma once
 
 #include "renderer/render/stats.h"
-#include "renderer/sampling/samples.h"
+#include "renderer/sampling/adaptive.h"
 
 namespace penumbra {
 
@@ -16,10 +17,9 @@ struct Bucket {
 class VisibilityMethod {
   public:
     virtual ~VisibilityMethod() = default;
-    // What each of the bucket's samples sees. Called from several threads at once, for
-    // different buckets.
-    virtual void renderBucket(const Bucket &bucket, const SampleSet &samples,
-                              SampleResults &results) = 0;
+    // What each of the bucket's samples sees, for every batch the sampler hands out (see
+    // BucketSampler). Called from several threads at once, for different buckets.
+    virtual void renderBucket(const Bucket &bucket, BucketSampler &sampler) = 0;
     // Adds this method's counts and stage times to the frame's statistics, after the last bucket.
     virtual void addStats(FrameStats &stats) const = 0;
 };

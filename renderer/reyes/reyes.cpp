@@ -71,45 +71,29 @@ class Reyes : public VisibilityMethod {
         bin();
     }
 
-    void renderBucket(const Bucket &bucket, const SampleSet &samples,
-                      SampleResults &results) override {
-        Hider hider(frame_.hiding, samples);
+    void renderBucket(const Bucket &bucket, BucketSampler &sampler) override {
+        const SampleSet *first = sampler.next();
+        Hider hider(frame_.hiding, *first);
+        // Adaptive sampling tests the bucket's grids again for every batch: it keeps them.
+        std::vector<std::pair<std::shared_ptr<ShadedGrid>, Bounds2f>> kept;
         for (int p : bucketPieces_[bucket.index]) {
-            PieceSlot &slot = slots_[p];
-            std::shared_ptr<ShadedGrid> grid;
-            {
-                std::lock_guard lock(slot.mutex);
-                if (!slot.done) {
-                    auto t0 = Clock::now();
-                    Grid diced = dicer_.dice(pieces_[p]);
-                    auto t1 = Clock::now();
-                    auto g = std::make_shared<ShadedGrid>(
-                        shadeGrid(diced, frame_.camera, frame_.shading));
-                    shadeTime_.add(t1, Clock::now());
-                    diceTime_.add(t0, t1);
-                    ++grids_;
-                    micropolygons_ += uint64_t(diced.nu) * diced.nv;
-                    // (A blurred grid is shaded on its coarser shading grid.)
-                    int su = diced.shadeNu > 0 ? std::min(diced.shadeNu, diced.nu) : diced.nu;
-                    int sv = diced.shadeNv > 0 ? std::min(diced.shadeNv, diced.nv) : diced.nv;
-                    shaded_ += uint64_t(su + 1) * (sv + 1);
-                    slot.grid = g;
-                    slot.done = true;
-                }
-                grid = slot.grid;
-            }
+            std::shared_ptr<ShadedGrid> grid = shaded(p);
             auto t0 = Clock::now();
             if (grid) hider.insert(grid->micro());
             hideTime_.add(t0, Clock::now());
-            if (--slot.buckets == 0) {
-                std::lock_guard lock(slot.mutex);
-                slot.grid.reset();
-            }
+            if (grid && sampler.adaptive()) kept.emplace_back(grid, pieces_[p].rasterBound);
+            release(p);
         }
-        hider.resolve();
-        tests_ += hider.counters().sampleTests;
-        hits_ += hider.counters().sampleHits;
-        results = std::move(hider.results());
+        finish(hider, sampler);
+        while (const SampleSet *set = sampler.next()) {
+            auto t0 = Clock::now();
+            Hider more(frame_.hiding, *set);
+            Bounds2f active = activeBound(*set);
+            for (const auto &[grid, bound] : kept)
+                if (overlaps(bound, active)) more.insert(grid->micro());
+            hideTime_.add(t0, Clock::now());
+            finish(more, sampler);
+        }
     }
 
     void addStats(FrameStats &stats) const override {
@@ -124,6 +108,60 @@ class Reyes : public VisibilityMethod {
     }
 
   private:
+    // Piece p's grid: diced and shaded by the first bucket that asks.
+    std::shared_ptr<ShadedGrid> shaded(int p) {
+        PieceSlot &slot = slots_[p];
+        std::lock_guard lock(slot.mutex);
+        if (!slot.done) {
+            auto t0 = Clock::now();
+            Grid diced = dicer_.dice(pieces_[p]);
+            auto t1 = Clock::now();
+            slot.grid =
+                std::make_shared<ShadedGrid>(shadeGrid(diced, frame_.camera, frame_.shading));
+            shadeTime_.add(t1, Clock::now());
+            diceTime_.add(t0, t1);
+            ++grids_;
+            micropolygons_ += uint64_t(diced.nu) * diced.nv;
+            // (A blurred grid is shaded on its coarser shading grid.)
+            int su = diced.shadeNu > 0 ? std::min(diced.shadeNu, diced.nu) : diced.nu;
+            int sv = diced.shadeNv > 0 ? std::min(diced.shadeNv, diced.nv) : diced.nv;
+            shaded_ += uint64_t(su + 1) * (sv + 1);
+            slot.done = true;
+        }
+        return slot.grid;
+    }
+    // The bucket is done with piece p: its grid goes after its last bucket.
+    void release(int p) {
+        PieceSlot &slot = slots_[p];
+        if (--slot.buckets == 0) {
+            std::lock_guard lock(slot.mutex);
+            slot.grid.reset();
+        }
+    }
+    void finish(Hider &hider, BucketSampler &sampler) {
+        auto t0 = Clock::now();
+        hider.resolve();
+        hideTime_.add(t0, Clock::now());
+        tests_ += hider.counters().sampleTests;
+        hits_ += hider.counters().sampleHits;
+        sampler.add(std::move(hider.results()));
+    }
+    // The raster bound of a batch's pixels, grown by a pixel (a bound touching a pixel's edge).
+    static Bounds2f activeBound(const SampleSet &set) {
+        Bounds2f b;
+        int w = set.rect.width();
+        for (size_t p = 0; p < size_t(w) * set.rect.height(); ++p)
+            if (set.isActive(p)) {
+                Vec2 corner(float(set.rect.x0 + int(p % w)), float(set.rect.y0 + int(p / w)));
+                b.extend(corner - Vec2(1.0f));
+                b.extend(corner + Vec2(2.0f));
+            }
+        return b;
+    }
+    static bool overlaps(const Bounds2f &a, const Bounds2f &b) {
+        return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
+    }
+
     // Bins pieces to the buckets whose samples they can touch.
     void bin() {
         const Options &o = frame_.options;

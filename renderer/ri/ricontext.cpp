@@ -281,7 +281,6 @@ void RiContext::handle(const Request &req) {
                                                       "Deformation",
                                                       "MakeBump",
                                                       "ClippingPlane",
-                                                      "PixelVariance",
                                                       "RelativeDetail",
                                                       "Resource",
                                                       "ResourceBegin",

@@ -38,9 +38,9 @@ bool RiContext::handleOptions(const Request &req) {
     Options &o = options_;
     // RI 3.2 freezes options at WorldBegin: one given inside the world is ignored, with a word.
     static const std::set<std::string> frameOptions = {
-        "Format",   "FrameAspectRatio", "ScreenWindow", "CropWindow",  "Projection",
-        "Clipping", "Shutter",          "PixelSamples", "PixelFilter", "Exposure",
-        "Quantize", "Display",          "Hider",        "DepthOfField"};
+        "Format",   "FrameAspectRatio", "ScreenWindow", "CropWindow",   "Projection",
+        "Clipping", "Shutter",          "PixelSamples", "PixelFilter",  "Exposure",
+        "Quantize", "Display",          "Hider",        "DepthOfField", "PixelVariance"};
     if (inWorld_ && frameOptions.count(n))
         diagnostics_.warningOnce("worldoption:" + n, req.where,
                                  n + " inside WorldBegin/WorldEnd has no effect on this frame");
@@ -220,7 +220,8 @@ bool RiContext::handleOptions(const Request &req) {
             o.hider = HiderKind::Hidden;
         }
         for (const Param &q : p.params)
-            if (q.name != "jitter" && q.name != "depthfilter" && q.name != "sampler")
+            if (q.name != "jitter" && q.name != "depthfilter" && q.name != "sampler" &&
+                q.name != "maxsamples")
                 diagnostics_.warningOnce(
                     "hideroption:" + type + ":" + q.name, req.where,
                     "Hider \"" + type + "\" has no option \"" + q.name + "\"; ignored");
@@ -236,6 +237,14 @@ bool RiContext::handleOptions(const Request &req) {
             o.depthFilter = DepthFilter::Average;
         else if (!df.empty())
             throw RibError(req.where, "Hider: unknown depthfilter \"" + df + "\"");
+        if (p.find("maxsamples")) {
+            float most = p.getFloat("maxsamples", 0);
+            if (!(most >= 1) || most > 1e6f || most != std::floor(most))
+                throw RibError(req.where,
+                               "Hider \"maxsamples\" must be a whole number in "
+                               "1..1000000");
+            o.maxSamples = int(most);
+        }
         std::string sampler = p.getString("sampler", "");
         if (sampler == "sobol")
             o.sampler = SamplerKind::Sobol;
@@ -244,6 +253,13 @@ bool RiContext::handleOptions(const Request &req) {
         else if (!sampler.empty())
             throw RibError(req.where,
                            "Hider: unknown sampler \"" + sampler + "\" (stratified or sobol)");
+        return true;
+    }
+    if (n == "PixelVariance") {
+        auto v = numberArgs(req, 1);
+        if (!(v[0] >= 0) || !std::isfinite(v[0]))
+            throw RibError(req.where, "PixelVariance must be a finite number, 0 or more");
+        o.pixelVariance = float(v[0]);
         return true;
     }
     if (n == "DepthOfField") {

@@ -72,6 +72,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     out.timeOrdered = s.motion;
     out.shutterOpen = s.shutterOpen;
     out.shutterClose = s.shutterClose;
+    out.batch = s.batch;
+    out.active.clear();
     out.x.resize(total), out.y.resize(total), out.time.resize(total);
     out.lensU.resize(total), out.lensV.resize(total);
     std::vector<int> timeStratum(N), lensStratum(N);
@@ -105,20 +107,26 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
         for (int px = rect.x0; px < rect.x1; ++px) {
             uint64_t pixelSeed = hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)),
                                             uint64_t(uint32_t(py)), s.seed);
-            Rng rng(pixelSeed);
+            // Sobol batches share the pixel's scrambles (one sequence); strata draw afresh.
+            Rng rng(s.batch == 0 || sobol ? pixelSeed : hashValues(pixelSeed, uint64_t(s.batch)));
             auto jitter = [&]() { return s.jitter ? rng.uniform() : 0.5f; };
             if (sobol) {
                 uint32_t h[6];
                 for (int d = 0; d < 6; ++d) h[d] = uint32_t(hashValues(pixelSeed, uint64_t(d + 1)));
+                uint32_t first = uint32_t(s.batch) * uint32_t(N);
                 for (int i = 0; i < N; ++i) {
-                    image[i] = Vec2(bitsToFloat(owenScramble(sobolBits(i, 0), h[0])),
-                                    bitsToFloat(owenScramble(sobolBits(i, 1), h[1])));
-                    times[i] = bitsToFloat(owenScramble(sobolBits(i, 2), h[2]));
-                    // The lens pairs with a shuffled index: its own (0,2) set, decorrelated.
+                    uint32_t k = first + uint32_t(i);
+                    image[i] = Vec2(bitsToFloat(owenScramble(sobolBits(k, 0), h[0])),
+                                    bitsToFloat(owenScramble(sobolBits(k, 1), h[1])));
+                    times[i] = bitsToFloat(owenScramble(sobolBits(k, 2), h[2]));
+                    // The lens pairs with a shuffled index of the same block: its own (0,2)
+                    // set, decorrelated.
                     uint32_t j =
-                        bits ? owenScramble(uint32_t(i) << (32 - bits), h[3]) >> (32 - bits) : 0;
-                    lens[i] = Vec2(bitsToFloat(owenScramble(sobolBits(j, 0), h[4])),
-                                   bitsToFloat(owenScramble(sobolBits(j, 1), h[5])));
+                        bits ? owenScramble(uint32_t(i) << (32 - bits), h[3] ^ uint32_t(s.batch)) >>
+                                   (32 - bits)
+                             : 0;
+                    lens[i] = Vec2(bitsToFloat(owenScramble(sobolBits(first + j, 0), h[4])),
+                                   bitsToFloat(owenScramble(sobolBits(first + j, 1), h[5])));
                 }
                 for (int i = 0; i < N; ++i) {
                     imageCell[i] = std::min(int(image[i].y * s.ny), s.ny - 1) * s.nx +

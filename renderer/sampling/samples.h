@@ -29,6 +29,9 @@ struct SampleSettings {
     bool tiledTime = false;
     uint64_t seed = 0;
     int frame = 0;
+    // Adaptive sampling's batch: batch b holds the pixel's samples b*N .. (b+1)*N-1. Sobol
+    // batches are successive blocks of one sequence, so every prefix stays stratified.
+    int batch = 0;
     int perPixel() const { return nx * ny; }
 };
 
@@ -41,6 +44,9 @@ struct SampleSet {
     int nx = 1, ny = 1;
     bool timeOrdered = false;
     float shutterOpen = 0, shutterClose = 0;
+    int batch = 0;  // its samples are numbers batch*perPixel .. of each pixel (SampleSettings)
+    // Per pixel, 0 where the batch leaves the pixel out (adaptive sampling); empty: all pixels.
+    std::vector<uint8_t> active;
     std::vector<float> x, y, time, lensU, lensV;
     // Per pixel, the sample holding each lens stratum; and each stratum's lens-space bound, so
     // the hider can bound a defocused micropolygon per stratum.
@@ -53,6 +59,7 @@ struct SampleSet {
         return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
     }
     size_t size() const { return x.size(); }
+    bool isActive(size_t pixel) const { return active.empty() || active[pixel]; }
 };
 
 // What each sample of a set saw, as a visibility method leaves it for the film: composited

@@ -58,6 +58,10 @@ struct Options {
     TransformKeys cameraFromWorld;
     // Sampling and film
     int pixelSamplesX = 2, pixelSamplesY = 2;
+    // PixelVariance (0: off) and Hider "maxsamples" (0: 16 times PixelSamples): adaptive
+    // sampling adds batches of PixelSamples to a pixel while its estimated variance is above.
+    float pixelVariance = 0;
+    int maxSamples = 0;
     PixelFilterSpec filter;
     float gain = 1, gamma = 1;
     Quantize colorQuantize;
