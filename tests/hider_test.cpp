@@ -142,3 +142,21 @@ TEST_CASE("samples are stratified in each pixel and the same for the same seed")
     }
     for (int s : strata) CHECK(s == 1);
 }
+
+TEST_CASE("the occlusion depth is the farthest opaque depth the samples in a bound see") {
+    SampleSet S = samples(8, 8, 2);
+    Hider h(HiderSettings{}, S);
+    Bounds2f left{Vec2(0.5f, 0.5f), Vec2(3.5f, 7.5f)}, all{Vec2(0.0f), Vec2(8.0f)};
+    CHECK(std::isinf(h.occlusionDepth(all)));  // nothing seen yet
+    Square near(0, 0, 4, 8, 2), far(4, 0, 8, 8, 5), glass(0, 0, 8, 8, 1, Color(1.0f), 0.5f);
+    h.insert(glass.grid());  // transparent: hides nothing
+    CHECK(std::isinf(h.occlusionDepth(all)));
+    h.insert(near.grid());
+    CHECK(h.occlusionDepth(left) == 2);
+    CHECK(std::isinf(h.occlusionDepth(all)));  // the right half still sees nothing
+    h.insert(far.grid());
+    CHECK(h.occlusionDepth(all) == 5);
+    CHECK(h.occlusionDepth(left) == 2);
+    // A bound that holds no sample of the set.
+    CHECK(h.occlusionDepth(Bounds2f{Vec2(20.0f), Vec2(30.0f)}) == -Infinity);
+}

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Uniform against adaptive sampling (PixelVariance): samples per pixel, render time and RMS
 # error against a 32x32-sample reference (another seed), on the defocused edge of tests/adaptive_test.cpp,
-# figure 6 (motion) and figure 7 (area lights), all with the Sobol sampler. Prints Markdown.
+# figure 6 (motion) and figure 7 (area lights) at half size, all with the Sobol sampler.
+# Prints Markdown.
 # Usage: tools/bench_adaptive.sh [hider]   (hidden, the default, or raytrace)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,9 +29,10 @@ EOF
 # prints "samples-per-pixel seconds".
 render() {
     local scene=$1 sampling=$2 out=$3
-    awk -v s="$sampling" -v out="$out" -v hider="$hider" '
+    awk -v s="$sampling" -v out="$out" -v hider="$hider" -v half="$half" '
         /^PixelSamples/ { n = split(s, lines, ";"); for (i = 1; i <= n; ++i) print lines[i]; next }
         /^Display/ { print "Display \"" out "\" \"openexr\" \"rgba\""; next }
+        /^Format/ && half { print "Format", $2 / 2, $3 / 2, $4; next }
         /^WorldBegin/ { print "Hider \"" hider "\" \"string sampler\" \"sobol\"" }
         { print }' "$scene.rib" > run.rib
     "$pen" --quiet --stats stats.json ${seed:+--seed $seed} run.rib
@@ -43,6 +45,7 @@ PY
 rms() { "$pen" compare --json "$1" "$2" | python3 -c "import json, sys; print('%.5f' % json.load(sys.stdin)['rmse'])"; }
 
 for scene in edge fig6_balls_in_motion fig7_paper_clip; do
+    half=$([ "$scene" = edge ] || echo 1)  # the figures at half their size, to keep it short
     # Another seed: the Sobol samples of a lower count are a prefix of the reference's own.
     seed=7 render "$scene" "PixelSamples 32 32" ref.exr > /dev/null
     px=$(python3 -c "import json; f = json.load(open('stats.json'))['frames'][0]; print(f['counts']['samples'] // 1024)")

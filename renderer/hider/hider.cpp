@@ -16,6 +16,8 @@ Hider::Hider(const HiderSettings &settings, const SampleSet &samples)
       stride_(6 + settings.channelCount) {
     size_t n = samples.size();
     opaqueZ_.assign(n, Infinity);
+    pixelMax_.assign(n / size_t(std::max(samples.perPixel, 1)), Infinity);
+    pixelDirty_.assign(pixelMax_.size(), 0);
     if (settings.depthFilter == DepthFilter::Midpoint) secondZ_.assign(n, Infinity);
     opaqueValues_.assign(n * stride_, 0.0f);
     opaqueMatte_.assign(n, 0);
@@ -26,6 +28,7 @@ Hider::Hider(const HiderSettings &settings, const SampleSet &samples)
 void Hider::store(size_t s, float z, const float *values, bool opaque, bool matte) {
     if (opaque) {
         if (z < opaqueZ_[s]) {
+            pixelDirty_[s / size_t(samples_.perPixel)] = 1;
             if (!secondZ_.empty()) secondZ_[s] = opaqueZ_[s];
             opaqueZ_[s] = z;
             std::copy(values, values + stride_, &opaqueValues_[s * stride_]);
@@ -40,6 +43,32 @@ void Hider::store(size_t s, float z, const float *values, bool opaque, bool matt
     fragmentValues_.insert(fragmentValues_.end(), values, values + stride_);
     firstFragment_[s] = int(fragments_.size());
     fragments_.push_back(f);
+}
+
+float Hider::occlusionDepth(const Bounds2f &raster) {
+    const SampleSet &S = samples_;
+    const int N = S.perPixel;
+    int x0 = std::max(S.rect.x0, int(std::floor(raster.lo.x))),
+        x1 = std::min(S.rect.x1 - 1, int(std::floor(raster.hi.x)));
+    int y0 = std::max(S.rect.y0, int(std::floor(raster.lo.y))),
+        y1 = std::min(S.rect.y1 - 1, int(std::floor(raster.hi.y)));
+    if (!(raster.lo.x <= raster.hi.x && raster.lo.y <= raster.hi.y)) return Infinity;
+    // Outside the set's pixels the bound reaches no sample at all.
+    if (x0 > x1 || y0 > y1) return -Infinity;
+    // The farthest per pixel, found again only where a nearer surface came since.
+    float farthest = -Infinity;
+    for (int py = y0; py <= y1; ++py)
+        for (int px = x0; px <= x1; ++px) {
+            size_t p = S.pixelIndex(px, py);
+            if (pixelDirty_[p]) {
+                pixelMax_[p] =
+                    *std::max_element(opaqueZ_.begin() + p * N, opaqueZ_.begin() + (p + 1) * N);
+                pixelDirty_[p] = 0;
+            }
+            farthest = std::max(farthest, pixelMax_[p]);
+            if (std::isinf(farthest)) return farthest;
+        }
+    return farthest;
 }
 
 template <bool Moving, bool Lens>

@@ -60,6 +60,10 @@ class Hider {
   public:
     Hider(const HiderSettings &settings, const SampleSet &samples);
     void insert(const MicroGrid &grid);
+    // The farthest depth at which every sample inside `raster` already sees an opaque surface
+    // (infinity while one sees none; minus infinity if the bound holds no sample): a surface
+    // within that bound and wholly behind that depth is hidden from all of the set's samples.
+    float occlusionDepth(const Bounds2f &raster);
     // Composites transparent layers in depth order; call once, after the last insert.
     void resolve();
 
@@ -89,6 +93,8 @@ class Hider {
     int channels_;
     int stride_;  // values per sample: Ci, Oi, channels
     std::vector<float> opaqueZ_, secondZ_, opaqueValues_;
+    std::vector<float> pixelMax_;  // per pixel: the farthest opaque depth of its samples
+    std::vector<uint8_t> pixelDirty_;
     std::vector<uint8_t> opaqueMatte_;
     std::vector<int> firstFragment_;
     std::vector<Fragment> fragments_;

@@ -31,6 +31,7 @@ struct FrameStats {
     double parse = 0, dice = 0, shade = 0, hide = 0, filter = 0, output = 0, total = 0;
     uint64_t primitives = 0, grids = 0, micropolygons = 0, shadedPoints = 0, samples = 0,
              sampleTests = 0, sampleHits = 0;
+    uint64_t piecesCulled = 0;  // (piece, bucket) pairs skipped as hidden before dicing
     int motionPrimitives = 0;
     int shadowMaps = 0;  // automatic shadow maps rendered before the frame
     double shadowMapSeconds = 0;

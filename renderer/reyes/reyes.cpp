@@ -1,5 +1,6 @@
 #include "renderer/reyes/reyes.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -76,7 +77,17 @@ class Reyes : public VisibilityMethod {
         Hider hider(frame_.hiding, *first);
         // Adaptive sampling tests the bucket's grids again for every batch: it keeps them.
         std::vector<std::pair<std::shared_ptr<ShadedGrid>, Bounds2f>> kept;
+        // Occlusion culling: pieces come nearest first, and one wholly behind the farthest
+        // opaque depth the bucket's samples already see is neither diced nor shaded here. Not
+        // with adaptive sampling (a later batch's samples could see past that depth) nor for
+        // depth filters that need more than the nearest surface.
+        const bool cull = !sampler.adaptive() && frame_.hiding.depthFilter == DepthFilter::Min;
         for (int p : bucketPieces_[bucket.index]) {
+            if (cull && hidden(pieces_[p], hider)) {
+                ++culled_;
+                release(p);
+                continue;
+            }
             std::shared_ptr<ShadedGrid> grid = shaded(p);
             auto t0 = Clock::now();
             if (grid) hider.insert(grid->micro());
@@ -105,9 +116,17 @@ class Reyes : public VisibilityMethod {
         stats.shadedPoints += shaded_;
         stats.sampleTests += tests_;
         stats.sampleHits += hits_;
+        stats.piecesCulled += culled_;
     }
 
   private:
+    // Whether the samples inserted so far hide the whole piece.
+    static bool hidden(const Piece &piece, Hider &hider) {
+        if (piece.crossesEye || piece.reachesInfinity) return false;
+        float depth = hider.occlusionDepth(piece.rasterBound);
+        // (A relative margin: the piece's depth bound is sampled, with a curvature pad.)
+        return !std::isinf(depth) && piece.minZ > depth * (1 + 1e-5f) + 1e-6f;
+    }
     // Piece p's grid: diced and shaded by the first bucket that asks.
     std::shared_ptr<ShadedGrid> shaded(int p) {
         PieceSlot &slot = slots_[p];
@@ -189,6 +208,12 @@ class Reyes : public VisibilityMethod {
                     ++slots_[p].buckets;
                 }
         }
+        // Nearest first, so that occlusion culling finds the occluders before what they hide
+        // (ties in piece order: the same on any thread count).
+        if (frame_.hiding.depthFilter == DepthFilter::Min)
+            for (std::vector<int> &list : bucketPieces_)
+                std::stable_sort(list.begin(), list.end(),
+                                 [&](int a, int b) { return pieces_[a].minZ < pieces_[b].minZ; });
     }
 
     const FrameContext &frame_;
@@ -197,7 +222,7 @@ class Reyes : public VisibilityMethod {
     std::vector<std::vector<int>> bucketPieces_;
     std::unique_ptr<PieceSlot[]> slots_;
     StageTimer diceTime_, shadeTime_, hideTime_;
-    std::atomic<uint64_t> grids_{0}, micropolygons_{0}, shaded_{0}, tests_{0}, hits_{0};
+    std::atomic<uint64_t> grids_{0}, micropolygons_{0}, shaded_{0}, tests_{0}, hits_{0}, culled_{0};
 };
 
 }  // namespace
