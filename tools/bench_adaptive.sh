@@ -3,7 +3,7 @@
 # error against a 32x32-sample reference (another seed), on the defocused edge of tests/adaptive_test.cpp,
 # figure 6 (motion) and figure 7 (area lights) at half size, all with the Sobol sampler.
 # Prints Markdown.
-# Usage: tools/bench_adaptive.sh [hider]   (hidden, the default, or raytrace)
+# Usage: [SCENES="edge ..."] tools/bench_adaptive.sh [hider]   (hidden, the default, or raytrace)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pen="$PWD/build/penumbra"
@@ -44,7 +44,7 @@ PY
 }
 rms() { "$pen" compare --json "$1" "$2" | python3 -c "import json, sys; print('%.5f' % json.load(sys.stdin)['rmse'])"; }
 
-for scene in edge fig6_balls_in_motion fig7_paper_clip; do
+for scene in ${SCENES:-edge fig6_balls_in_motion fig7_paper_clip}; do
     half=$([ "$scene" = edge ] || echo 1)  # the figures at half their size, to keep it short
     # Another seed: the Sobol samples of a lower count are a prefix of the reference's own.
     seed=7 render "$scene" "PixelSamples 32 32" ref.exr > /dev/null
