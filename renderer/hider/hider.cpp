@@ -46,13 +46,13 @@ void Hider::store(size_t s, float z, const float *values, bool opaque, bool matt
 }
 
 float Hider::occlusionDepth(const Bounds2f &raster) {
+    if (!(raster.lo.x <= raster.hi.x && raster.lo.y <= raster.hi.y)) return Infinity;
     const SampleSet &S = samples_;
     const int N = S.perPixel;
     int x0 = std::max(S.rect.x0, int(std::floor(raster.lo.x))),
         x1 = std::min(S.rect.x1 - 1, int(std::floor(raster.hi.x)));
     int y0 = std::max(S.rect.y0, int(std::floor(raster.lo.y))),
         y1 = std::min(S.rect.y1 - 1, int(std::floor(raster.hi.y)));
-    if (!(raster.lo.x <= raster.hi.x && raster.lo.y <= raster.hi.y)) return Infinity;
     // Outside the set's pixels the bound reaches no sample at all.
     if (x0 > x1 || y0 > y1) return -Infinity;
     // The farthest per pixel, found again only where a nearer surface came since.

@@ -44,7 +44,6 @@ class BucketSampler {
     // estimated variance of the pixel's value (the larger of its channels r g b a).
     int sampleCount(size_t pixel) const { return batches_[pixel] * perPixel_; }
     float variance(size_t pixel) const { return estimate_[pixel]; }
-    int batchesRun() const { return batch_; }
 
   private:
     void estimate(const SampleSet &set, const SampleResults &results);
