@@ -57,7 +57,7 @@ endif()
 file(GLOB PENUMBRA_SOURCES CONFIGURE_DEPENDS
   renderer/util/*.cpp renderer/rib/*.cpp renderer/scene/*.cpp renderer/geometry/*.cpp
   renderer/dicing/*.cpp renderer/compare/*.cpp renderer/film/*.cpp renderer/shade/*.cpp
-  renderer/reyes/*.cpp renderer/raytrace/*.cpp renderer/render/*.cpp
+  renderer/reyes/*.cpp renderer/raytrace/*.cpp renderer/render/*.cpp renderer/accuracy/*.cpp
   shading/*.cpp)
 add_library(penumbra_core STATIC ${PENUMBRA_SOURCES})
 target_include_directories(penumbra_core PUBLIC
@@ -83,8 +83,10 @@ add_custom_target(penumbra_gitversion
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/gitversion.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gitversion.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/gitversion.h)
 
-add_executable(penumbra renderer/cli/main.cpp renderer/cli/compare.cpp)
+add_executable(penumbra renderer/cli/main.cpp renderer/cli/compare.cpp renderer/cli/accuracy.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_ri)
+# penumbra accuracy --plot runs tools/accuracy_plot.py: from the tree, or installed beside it.
+target_compile_definitions(penumbra PRIVATE PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(penumbra PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(penumbra penumbra_gitversion)
 
@@ -93,6 +95,7 @@ add_dependencies(penumbra penumbra_gitversion)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES tools/accuracy_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra)
 install(TARGETS penumbra_hider penumbra_core penumbra_ri EXPORT PenumbraTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY renderer shading DESTINATION include/penumbra FILES_MATCHING PATTERN "*.h")

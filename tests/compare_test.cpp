@@ -31,22 +31,10 @@ std::string data(const std::string &name) {
     return std::string(PENUMBRA_SOURCE_DIR) + "/tests/data/flip/" + name;
 }
 
-struct Run {
-    int status;
-    std::string out, err;
-};
+using Run = test::CommandRun;
 
 Run run(const std::string &args, const fs::path &dir) {
-    std::string cmd = "cd " + dir.string() + " && " + PENUMBRA_BINARY + " compare " + args +
-                      " > out.txt 2> err.txt";
-    int status = std::system(cmd.c_str());
-    auto slurp = [&](const char *f) {
-        std::ifstream in(dir / f);
-        std::stringstream s;
-        s << in.rdbuf();
-        return s.str();
-    };
-    return {WEXITSTATUS(status), slurp("out.txt"), slurp("err.txt")};
+    return test::runPenumbra("compare " + args, dir);
 }
 
 void writeImage(const std::string &path, int w, int h, float value) {

@@ -1,9 +1,11 @@
 // Test helpers: RIB text to scenes, scenes to films, films to numbers.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -140,6 +142,27 @@ inline std::string orthoHeader(int w, int h, int samples, const std::string &fil
     f >> name >> fx >> fy;
     o << "PixelFilter \"" << name << "\" " << fx << " " << fy << "\n";
     return o.str();
+}
+
+// The penumbra command run in `dir` with `args` (a subcommand first if any): its exit status
+// and what it printed.
+struct CommandRun {
+    int status;
+    std::string out, err;
+};
+
+inline std::string readText(const std::filesystem::path &path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+inline CommandRun runPenumbra(const std::string &args, const std::filesystem::path &dir) {
+    std::string cmd =
+        "cd " + dir.string() + " && " + PENUMBRA_BINARY + " " + args + " > out.txt 2> err.txt";
+    int status = std::system(cmd.c_str());
+    return {WEXITSTATUS(status), readText(dir / "out.txt"), readText(dir / "err.txt")};
 }
 
 }  // namespace penumbra::test

@@ -4,14 +4,15 @@
 # build's tests, then the unit tests and hostile inputs again under AddressSanitizer and
 # UndefinedBehaviorSanitizer), or everything, the RIB corpus too, under the sanitizers
 # ("sanitize"). ffmpeg makes the sequence previews (tools/movie); slurm-wlm, munge and bc run
-# the farm tests on a one-node cluster of this machine (tools/farm).
+# the farm tests on a one-node cluster of this machine (tools/farm); python3-matplotlib draws
+# the plots of penumbra accuracy --plot.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-render}"
 
 packages=(build-essential cmake ninja-build pkg-config zlib1g-dev libosd-dev libopenimageio-dev
           openimageio-tools libopenexr-dev libimath-dev libglm-dev catch2 libtbb-dev libembree-dev
-          ffmpeg slurm-wlm munge bc python3)
+          ffmpeg slurm-wlm munge bc python3 python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -79,9 +79,7 @@ int compareScene(const std::string &rib, bool json, int threads, uint64_t seed) 
     diagnostics.setQuiet(true);
     std::vector<Job> jobs;
     try {
-        RiContext ri(diagnostics, [&](Job job) { jobs.push_back(std::move(job)); });
-        ri.parseFile(rib);
-        ri.finish({rib, 0});
+        jobs = readJobs(rib, diagnostics);
     } catch (const RibError &e) {
         std::fprintf(stderr, "%s\n", e.what());
         return 1;

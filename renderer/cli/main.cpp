@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "gitversion.h"
+#include "renderer/cli/accuracy.h"
 #include "renderer/cli/compare.h"
 #include "renderer/film/output.h"
 #include "renderer/film/outputname.h"
@@ -30,6 +31,7 @@ namespace {
 const char *usage =
     "usage: penumbra [options] FILE.rib ...   (FILE may be '-' for standard input)\n"
     "       penumbra compare ...              (image metrics; penumbra compare --help)\n"
+    "       penumbra accuracy FILE.rib ...    (error against time; penumbra accuracy --help)\n"
     "  -o FILE           write the first Display to FILE instead, in the format its\n"
     "                    extension names (.exr .png .tif); with several frames FILE must\n"
     "                    hold the frame number as a run of # (zero-padded) or %04d\n"
@@ -204,6 +206,8 @@ int main(int argc, char **argv) {
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     if (argc > 1 && std::string(argv[1]) == "compare") return compareCommand(argc - 2, argv + 2);
+    if (argc > 1 && std::string(argv[1]) == "accuracy")
+        return accuracyCommand(argc - 2, argv + 2, argv[0]);
     RenderSettings settings;
     settings.commit = PENUMBRA_GIT_COMMIT;
     SequenceRequest request;

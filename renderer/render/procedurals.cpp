@@ -58,6 +58,7 @@ Scene withVisibleProcedurals(const Scene &scene, HiderKind hider, Diagnostics &d
         ++counts->read;
         if (!p.reader) throw RibError(p.where, "Procedural: nothing here can read it");
         ProceduralGeometry g = p.reader(p, diagnostics);
+        applyAccuracy(g.primitives, p.options.accuracy);
         for (Primitive &prim : g.primitives) out.primitives.push_back(std::move(prim));
         for (Procedural &q : g.procedurals) pending.push_back(std::move(q));
     }

@@ -370,6 +370,7 @@ void RiContext::worldEnd(const Request &req) {
     Options &o = scene_.options;
     o.shutterOpen += o.shutterOffset, o.shutterClose += o.shutterOffset;
     o.shutterOffset = 0;
+    applyAccuracy(scene_);
     auto now = std::chrono::steady_clock::now();
     scene_.parseSeconds = std::chrono::duration<double>(now - lastFrameEnd_).count();
     scene_.contentHash = contentHash_;
@@ -455,6 +456,14 @@ bool RiContext::detailVisible() const {
     if (a.detailArea < 0 || !a.hasDetailRange) return true;
     // Without transitions blending: the representation whose range holds the detail.
     return a.detailArea >= a.detailRange[0] && a.detailArea < a.detailRange[3];
+}
+
+std::vector<Job> readJobs(const std::string &path, Diagnostics &diagnostics) {
+    std::vector<Job> jobs;
+    RiContext ri(diagnostics, [&](Job job) { jobs.push_back(std::move(job)); });
+    ri.parseFile(path);
+    ri.finish({path, 0});
+    return jobs;
 }
 
 }  // namespace penumbra

@@ -155,4 +155,8 @@ class RiContext {
     std::optional<uint64_t> shapeKey_;  // the geometry request being built, to cache its shapes
 };
 
+// Every job of a RIB file at once, for commands that look at a whole file before they render
+// (penumbra compare, penumbra accuracy). Throws RibError.
+std::vector<Job> readJobs(const std::string &path, Diagnostics &diagnostics);
+
 }  // namespace penumbra

@@ -331,6 +331,12 @@ bool RiContext::handleOptions(const Request &req) {
                                        v + "\"");
                 o.specular = v == "prman" ? SpecularConvention::PRMan : SpecularConvention::RI32;
             }
+        } else if (name == "accuracy") {
+            try {
+                parseAccuracyOption(p, &o.accuracy);
+            } catch (const std::invalid_argument &e) {
+                throw RibError(req.where, e.what());
+            }
         } else if (name == "user") {
             for (const Param &q : p.params) o.user["user:" + q.name] = q;
         } else if (name == "shutter") {
@@ -413,6 +419,7 @@ bool RiContext::handleAttributes(const Request &req) {
         Attributes &a = mutableAttributes();
         a.surface = shader;
         a.surfaceName = name;
+        a.surfaceParams = p;
         return true;
     }
     if (n == "Displacement") {

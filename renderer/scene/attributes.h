@@ -35,6 +35,7 @@ struct Attributes {
     Color color{1.0f}, opacity{1.0f};
     std::shared_ptr<const SurfaceShader> surface;
     std::string surfaceName = "defaultsurface";
+    ParamList surfaceParams;  // as given, so Option "accuracy" can rebuild the shader
     float shadingRate = 1;
     bool smoothShading = false;
     bool matte = false;

@@ -7,6 +7,7 @@
 
 #include "renderer/hider/depthfilter.h"
 #include "renderer/sampling/samples.h"
+#include "renderer/scene/accuracy.h"
 #include "renderer/scene/declarations.h"
 #include "renderer/scene/transform.h"
 #include "renderer/util/diagnostics.h"
@@ -84,6 +85,8 @@ struct Options {
     // Option "shutter" "offset": added to Shutter's times (and so to the motion keys they
     // select) when the world begins.
     float shutterOffset = 0;
+    // Option "accuracy": overrides of the sampling and dicing settings (renderer/scene/accuracy).
+    AccuracyOverrides accuracy;
     // Limits
     int bucketX = 16, bucketY = 16;
     int gridSize = 256;
