@@ -22,36 +22,51 @@ std::string quoted(const std::string &s) {
 TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath,
                                const std::map<std::string, MadeEnvironment> &made)
     : diagnostics_(diagnostics), searchPath_(std::move(searchPath)), made_(made) {
-    for (const auto &[name, m] : made_) paths_[name] = m.file;
+    for (const auto &[name, m] : made_) entries_[name].path = m.file;
     // OIIO's shared system: destroying a private one is a sized-delete mismatch inside OIIO
-    // 2.4 (fuzz finding 02). Files may change between frames, so each frame starts afresh.
+    // 2.4 (fuzz finding 02). Its cache lasts the frame, over every pass (startFrame).
     system_ = OIIO::TextureSystem::create(true);
     system_->attribute("automip", 1);
-    system_->invalidate_all(true);
+}
+
+void TextureService::startFrame() {
+    OIIO::TextureSystem *system = OIIO::TextureSystem::create(true);
+    system->invalidate_all(true);
+    OIIO::TextureSystem::destroy(system);
 }
 
 TextureService::~TextureService() { OIIO::TextureSystem::destroy(system_); }
 
-std::string TextureService::resolve(const std::string &name) const {
+const TextureService::Entry &TextureService::entry(const std::string &name) const {
     namespace fs = std::filesystem;
-    // Resolved once per name: lookups run per shading point, a filesystem check each is costly.
-    std::lock_guard lock(pathMutex_);
-    if (auto it = paths_.find(name); it != paths_.end()) return it->second;
-    // Only regular files: a device such as /dev/zero would be read forever (fuzz finding 06).
-    std::string found;
-    std::error_code ec;
-    auto consider = [&](const fs::path &p) {
-        if (fs::is_regular_file(p, ec))
-            found = p.string();
-        else if (fs::exists(p, ec))
-            diagnostics_.warningOnce("notregular:" + p.string(),
-                                     quoted(p.string()) + " is not a regular file; ignored");
-    };
-    consider(name);
-    for (size_t i = 0; found.empty() && i < searchPath_.size(); ++i)
-        consider(fs::path(searchPath_[i]) / name);
-    return paths_[name] = found;
+    // Lookups run per shading point: after the first, a name costs one lock-free find.
+    if (auto it = entries_.find(name);
+        it != entries_.end() && it->second.handle.load(std::memory_order_acquire))
+        return it->second;
+    std::lock_guard lock(resolveMutex_);
+    Entry &e = entries_[name];  // elements stay where they are while others are added
+    if (e.handle.load(std::memory_order_relaxed)) return e;
+    if (e.path.empty()) {
+        // Only regular files: a device such as /dev/zero would be read forever (fuzz 06).
+        std::error_code ec;
+        auto consider = [&](const fs::path &p) {
+            if (fs::is_regular_file(p, ec))
+                e.path = p.string();
+            else if (fs::exists(p, ec))
+                diagnostics_.warningOnce("notregular:" + p.string(),
+                                         quoted(p.string()) + " is not a regular file; ignored");
+        };
+        consider(name);
+        for (size_t i = 0; e.path.empty() && i < searchPath_.size(); ++i)
+            consider(fs::path(searchPath_[i]) / name);
+    }
+    if (!e.path.empty())
+        e.handle.store(system_->get_texture_handle(OIIO::ustring(e.path)),
+                       std::memory_order_release);
+    return e;
 }
+
+std::string TextureService::resolve(const std::string &name) const { return entry(name).path; }
 
 const MadeEnvironment *TextureService::parallaxMap(const std::string &name) const {
     auto it = made_.find(name);
@@ -79,15 +94,16 @@ std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &na
 
 bool TextureService::texture(const std::string &name, float s, float t, float dsdx, float dtdx,
                              float dsdy, float dtdy, int nchannels, float *out) const {
-    std::string path = resolve(name);
-    if (path.empty()) {
+    const Entry &e = entry(name);
+    if (e.path.empty()) {
         diagnostics_.warningOnce("texture:" + name, "cannot find texture \"" + name + "\"");
         return false;
     }
     OIIO::TextureOpt opt;
     opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
     bool ok =
-        system_->texture(OIIO::ustring(path), opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels, out);
+        system_->texture(e.handle.load(std::memory_order_acquire), system_->get_perthread_info(),
+                         opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels, out);
     if (!ok) {
         std::string err = system_->geterror();
         diagnostics_.warningOnce("texture:" + name, "cannot read texture \"" + name + "\": " + err);
@@ -97,8 +113,8 @@ bool TextureService::texture(const std::string &name, float s, float t, float ds
 
 bool TextureService::environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx,
                                  const Vec3 &dRdy, int nchannels, float *out) const {
-    std::string path = resolve(name);
-    if (path.empty()) {
+    const Entry &e = entry(name);
+    if (e.path.empty()) {
         // A map the renderer has yet to make (another reflector's, seen from these faces).
         if (made_.count(name)) return false;
         diagnostics_.warningOnce("env:" + name, "cannot find environment map \"" + name + "\"");
@@ -107,7 +123,8 @@ bool TextureService::environment(const std::string &name, const Vec3 &R, const V
     OIIO::TextureOpt opt;
     // World directions as they are: maps follow OIIO's lat-long convention, y up.
     Imath::V3f r(R.x, R.y, R.z), rx(dRdx.x, dRdx.y, dRdx.z), ry(dRdy.x, dRdy.y, dRdy.z);
-    bool ok = system_->environment(OIIO::ustring(path), opt, r, rx, ry, nchannels, out);
+    bool ok = system_->environment(e.handle.load(std::memory_order_acquire),
+                                   system_->get_perthread_info(), opt, r, rx, ry, nchannels, out);
     if (!ok) {
         std::string err = system_->geterror();
         diagnostics_.warningOnce("env:" + name,

@@ -1,6 +1,7 @@
 // The texture service: filtered texture and environment lookups through OIIO's TextureSystem.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -13,11 +14,9 @@
 #include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
 
-#include <OpenImageIO/oiioversion.h>
-
-OIIO_NAMESPACE_BEGIN
-class TextureSystem;
-OIIO_NAMESPACE_END
+#include <OpenImageIO/Imath.h>
+#include <OpenImageIO/texture.h>
+#include <tbb/concurrent_unordered_map.h>
 
 namespace penumbra {
 
@@ -29,6 +28,9 @@ class TextureService {
                    const std::map<std::string, MadeEnvironment> &made = {});
     ~TextureService();
     TextureService(const TextureService &) = delete;
+    // Every view of a run shares OIIO's one TextureSystem and its cache; files may change
+    // between frames (MakeTexture, a rewritten map), so each frame starts by calling this.
+    static void startFrame();
     TextureService &operator=(const TextureService &) = delete;
 
     // Filtered lookup of nchannels (1..4); false and `out` unchanged when the map is missing.
@@ -46,11 +48,19 @@ class TextureService {
                                                const SourceLocation &where) const;
 
   private:
+    // A name as lookups use it: the file it resolved to and OIIO's handle for that file.
+    struct Entry {
+        std::string path;  // written before `handle` is published, read after it is seen
+        std::atomic<OIIO::TextureSystem::TextureHandle *> handle{nullptr};
+    };
+    // Resolved once per name; later lookups read the entry without a lock or a new ustring.
+    const Entry &entry(const std::string &name) const;
+
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;
     OIIO::TextureSystem *system_;
-    mutable std::mutex pathMutex_, shadowMutex_;
-    mutable std::map<std::string, std::string> paths_;
+    mutable std::mutex resolveMutex_, shadowMutex_;
+    mutable tbb::concurrent_unordered_map<std::string, Entry> entries_;
     mutable std::map<std::string, std::shared_ptr<const ShadowMap>> shadowMaps_;
     std::map<std::string, MadeEnvironment> made_;
 };

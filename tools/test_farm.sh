@@ -74,7 +74,9 @@ s = json.load(open(sys.argv[1]))
 assert s["done"] == 6 and s["tasks"] == 3 and not s["failed"] and not s["missing"], s
 assert len(s["previews"]) == 3, s  # the MP4, the GIF and the contact sheet
 EOF
-    "$farm" status --dir farm.orbit | grep -q "6 of 6 frames done" || fail "status"
+    # Captured first: grep -q would stop reading at its match while status still writes.
+    out=$("$farm" status --dir farm.orbit)
+    grep -q "6 of 6 frames done" <<< "$out" || fail "status: $out"
     ;;
 resubmit)
     # Slower frames, so that a task can be killed in the middle of one.

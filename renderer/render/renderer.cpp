@@ -16,6 +16,7 @@
 #include "renderer/render/procedurals.h"
 #include "renderer/render/reflectionmaps.h"
 #include "renderer/rib/request.h"
+#include "shading/texture.h"
 
 namespace penumbra {
 
@@ -93,6 +94,7 @@ FrameResult renderFrame(const Scene &input, const RenderSettings &settings,
                                        : int(std::max(1u, std::thread::hardware_concurrency()));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     auto start = Clock::now();
+    TextureService::startFrame();
     HiderKind hider = frameHider(input.options, settings);
     // Procedurals the frame can see are read now; the others never are.
     ProceduralCounts procedurals;
