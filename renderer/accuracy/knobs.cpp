@@ -76,28 +76,40 @@ std::vector<Knob> sceneKnobs(const Scene &scene, HiderKind hider) {
     return knobs;
 }
 
+namespace {
+
+// The knobs held in a float of AccuracyOverrides: a scale (1 leaves it as it is), or a value
+// (negative leaves it as the RIB gives it).
+struct FloatKnob {
+    const char *name;
+    float AccuracyOverrides::*member;
+    bool scale;
+};
+constexpr FloatKnob floatKnobs[] = {
+    {"pixelvariance", &AccuracyOverrides::pixelVariance, false},
+    {"shadingrate_scale", &AccuracyOverrides::shadingRateScale, true},
+    {"motionfactor", &AccuracyOverrides::motionFactor, false},
+    {"focusfactor", &AccuracyOverrides::focusFactor, false},
+    {"lightsamples_scale", &AccuracyOverrides::lightSamplesScale, true},
+    {"shadowmapsize_scale", &AccuracyOverrides::shadowMapSizeScale, true},
+    {"shadowmapcount_scale", &AccuracyOverrides::shadowMapCountScale, true},
+    {"glosssamples_scale", &AccuracyOverrides::glossSamplesScale, true},
+    {"reflectionmapsize_scale", &AccuracyOverrides::reflectionMapSizeScale, true},
+};
+
+const FloatKnob *floatKnob(const std::string &name) {
+    for (const FloatKnob &k : floatKnobs)
+        if (name == k.name) return &k;
+    return nullptr;
+}
+
+}  // namespace
+
 void setKnob(AccuracyOverrides &o, const std::string &name, double v) {
-    float f = float(v);
     if (name == "pixelsamples")
         o.pixelSamples = int(v);
-    else if (name == "pixelvariance")
-        o.pixelVariance = f;
-    else if (name == "shadingrate_scale")
-        o.shadingRateScale = f;
-    else if (name == "motionfactor")
-        o.motionFactor = f;
-    else if (name == "focusfactor")
-        o.focusFactor = f;
-    else if (name == "lightsamples_scale")
-        o.lightSamplesScale = f;
-    else if (name == "shadowmapsize_scale")
-        o.shadowMapSizeScale = f;
-    else if (name == "shadowmapcount_scale")
-        o.shadowMapCountScale = f;
-    else if (name == "glosssamples_scale")
-        o.glossSamplesScale = f;
-    else if (name == "reflectionmapsize_scale")
-        o.reflectionMapSizeScale = f;
+    else if (const FloatKnob *k = floatKnob(name))
+        o.*(k->member) = float(v);
     else
         throw std::invalid_argument("unknown accuracy knob \"" + name + "\"");
 }
@@ -107,18 +119,13 @@ std::map<std::string, double> knobValues(const std::vector<Knob> &knobs,
     std::map<std::string, double> out;
     for (const Knob &k : knobs) {
         double v = k.base;
-        const std::string &n = k.name;
-        if (n == "pixelsamples" && o.pixelSamples > 0) v = o.pixelSamples;
-        if (n == "pixelvariance" && o.pixelVariance >= 0) v = o.pixelVariance;
-        if (n == "shadingrate_scale") v = o.shadingRateScale;
-        if (n == "motionfactor" && o.motionFactor >= 0) v = o.motionFactor;
-        if (n == "focusfactor" && o.focusFactor >= 0) v = o.focusFactor;
-        if (n == "lightsamples_scale") v = o.lightSamplesScale;
-        if (n == "shadowmapsize_scale") v = o.shadowMapSizeScale;
-        if (n == "shadowmapcount_scale") v = o.shadowMapCountScale;
-        if (n == "glosssamples_scale") v = o.glossSamplesScale;
-        if (n == "reflectionmapsize_scale") v = o.reflectionMapSizeScale;
-        out[n] = v;
+        if (k.name == "pixelsamples") {
+            if (o.pixelSamples > 0) v = o.pixelSamples;
+        } else if (const FloatKnob *f = floatKnob(k.name)) {
+            float set = o.*(f->member);
+            if (f->scale || set >= 0) v = set;
+        }
+        out[k.name] = v;
     }
     return out;
 }
