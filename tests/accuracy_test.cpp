@@ -73,6 +73,12 @@ TEST_CASE("Option accuracy overrides the RIB's settings in the frame, its proced
     CHECK(s.lights[0].params.getCount("samples", 0) == 16);
     CHECK(s.lights[0].mapSize == 512);
     CHECK(s.lights[1].params.getCount("samples", 0) == 32);  // the default 16, doubled
+    // A scale left at 1 leaves the size as given, however small.
+    auto small = test::parseScenes("Option \"accuracy\" \"int pixelsamples\" [3]\n" + camera +
+                                   "WorldBegin\nAttribute \"light\" \"shadows\" [\"on\"] "
+                                   "\"shadowmapsize\" [8]\nLightSource \"spotlight\" 1\n"
+                                   "Sphere 1 -1 1 360\nWorldEnd\n");
+    CHECK(small.at(0)->lights.at(0).mapSize == 8);
     const Attributes &a = *s.primitives.back().attributes;
     CHECK(a.shadingRate == Approx(2));
     CHECK(a.motionFactor == 0);

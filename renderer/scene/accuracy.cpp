@@ -31,7 +31,9 @@ void scaleCount(ParamList &params, const std::string &name, float scale) {
     params.params.push_back(p);
 }
 
+// A scale of 1 leaves the size as the RIB gave it, below `least` too.
 int scaleSize(int size, float scale, int least) {
+    if (scale == 1) return size;
     return std::max(least, int(std::lround(double(size) * scale)));
 }
 
