@@ -33,6 +33,9 @@ find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(glm REQUIRED)
 find_package(embree 3 REQUIRED)
+# xsimd (header-only: the hider's batched sample test); its CMake config names an xtl library
+# Debian does not ship.
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 # OpenSubdiv's CMake config names static libraries Debian does not ship.
 find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/bfr/surfaceFactory.h REQUIRED)
@@ -47,6 +50,7 @@ target_include_directories(penumbra_hider PUBLIC
   $<INSTALL_INTERFACE:include> $<INSTALL_INTERFACE:include/penumbra>)
 target_compile_definitions(penumbra_hider PUBLIC GLM_FORCE_XYZW_ONLY)
 target_link_libraries(penumbra_hider PUBLIC glm::glm)
+target_include_directories(penumbra_hider PRIVATE ${XSIMD_INCLUDE_DIR})
 set_target_properties(penumbra_hider PROPERTIES EXPORT_NAME hider POSITION_INDEPENDENT_CODE ON)
 add_library(Penumbra::hider ALIAS penumbra_hider)
 if(PENUMBRA_SANITIZE)  # what links a sanitized library needs the sanitizers' runtimes too
@@ -116,6 +120,7 @@ if(BUILD_TESTING)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   add_executable(penumbra_tests tests/main.cpp ${TEST_SOURCES})
   target_link_libraries(penumbra_tests PRIVATE penumbra_ri Catch2::Catch2)
+  target_include_directories(penumbra_tests PRIVATE ${XSIMD_INCLUDE_DIR})
   target_compile_definitions(penumbra_tests PRIVATE
     PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     PENUMBRA_BINARY="$<TARGET_FILE:penumbra>")

@@ -5,6 +5,7 @@
 
 #include "renderer/hider/composite.h"
 #include "renderer/hider/coverage.h"
+#include "renderer/hider/coverage_simd.h"
 #include "renderer/util/keys.h"
 
 namespace penumbra {
@@ -146,6 +147,16 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
 
     // The visible-surface test of one sample at its own time and lens position.
     const bool earlyZ = opaque && secondZ_.empty();
+    // Sample s lies inside the micropolygon with corners v (as it saw them): depth and values
+    // by bilinear interpolation at the hit (lerp form: exact where the corners agree).
+    auto covered = [&](size_t s, const Vec3 *v) __attribute__((always_inline)) {
+        Vec2 sp(S.x[s], S.y[s]);
+        Vec2 uv = inverseBilinear(Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3]), sp);
+        float z = lerp(lerp(v[0].z, v[1].z, uv.x), lerp(v[2].z, v[3].z, uv.x), uv.y);
+        if (!(z >= settings_.nearClip && z <= settings_.farClip)) return;
+        if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) return;
+        hit(g, idx, uv, z, s, opaque);
+    };
     auto test = [&](size_t s) __attribute__((always_inline)) {
         // Hidden everywhere behind what this sample already holds: no test needed.
         if (earlyZ && zmin >= opaqueZ_[s]) return;
@@ -171,15 +182,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             }
         }
         Vec2 sp(S.x[s], S.y[s]);
-        Vec2 q00(v[0]), q10(v[1]), q01(v[2]), q11(v[3]);
-        if (!insideQuad(q00, q10, q01, q11, sp)) return;
-        // Depth and values by bilinear interpolation at the hit (lerp form: exact where the
-        // corners agree).
-        Vec2 uv = inverseBilinear(q00, q10, q01, q11, sp);
-        float z = lerp(lerp(v[0].z, v[1].z, uv.x), lerp(v[2].z, v[3].z, uv.x), uv.y);
-        if (!(z >= settings_.nearClip && z <= settings_.farClip)) return;
-        if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) return;
-        hit(g, idx, uv, z, s, opaque);
+        if (!insideQuad(Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3]), sp)) return;
+        covered(s, v);
     };
     auto inside = [&](const Bounds2f &b, size_t s) {
         return S.x[s] >= b.lo.x && S.x[s] <= b.hi.x && S.y[s] >= b.lo.y && S.y[s] <= b.hi.y;
@@ -323,13 +327,16 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             });
         }
     } else {
-        // Static: test only the image strata the bound touches.
+        // Static: gather the samples of the image strata the bound touches that the test
+        // cannot skip, then test them SampleLanes at a time (in the same order: each sample
+        // once, so the order of their hits changes nothing).
         const int nx = S.nx, ny = S.ny;
-        int px0 = x0, py0 = y0;
-        for (int py = py0; py <= y1; ++py) {
+        std::vector<uint32_t> &todo = candidates_;
+        todo.clear();
+        for (int py = y0; py <= y1; ++py) {
             int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
             int sy1 = std::clamp(int((box.hi.y - py) * ny), 0, ny - 1);
-            for (int px = px0; px <= x1; ++px) {
+            for (int px = x0; px <= x1; ++px) {
                 int sx0 = std::clamp(int((box.lo.x - px) * nx), 0, nx - 1);
                 int sx1 = std::clamp(int((box.hi.x - px) * nx), 0, nx - 1);
                 if (!S.isActive(S.pixelIndex(px, py))) continue;
@@ -338,9 +345,27 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     for (int sx = sx0; sx <= sx1; ++sx) {
                         size_t stratum = base + sy * nx + sx;
                         size_t s = S.timeOrdered ? base + S.imageOrder[stratum] : stratum;
-                        if (inside(box, s)) test(s);
+                        if (inside(box, s) && !(earlyZ && zmin >= opaqueZ_[s]))
+                            todo.push_back(uint32_t(s));
                     }
             }
+        }
+        counters_.sampleTests += todo.size();
+        const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
+                           g.positions[0][idx[3]]};
+        const QuadEdges edges{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
+        alignas(xsimd::default_arch::alignment()) float x[SampleLanes], y[SampleLanes];
+        for (size_t k = 0; k < todo.size(); k += SampleLanes) {
+            size_t n = std::min(SampleLanes, todo.size() - k);
+            for (size_t l = 0; l < SampleLanes; ++l) {
+                // (Lanes past the end repeat the last sample; their answers are not read.)
+                uint32_t s = todo[k + std::min(l, n - 1)];
+                x[l] = S.x[s], y[l] = S.y[s];
+            }
+            unsigned in =
+                laneMask(edges.inside(FloatBatch::load_aligned(x), FloatBatch::load_aligned(y)));
+            for (size_t l = 0; l < n; ++l)
+                if (in & (1u << l)) covered(todo[k + l], v);
         }
     }
 }

@@ -103,6 +103,7 @@ class Hider {
     HiderCounters counters_;
     std::vector<float> scratch_;
     std::vector<Bounds2f> shiftScratch_;
+    std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
 };
 
 }  // namespace penumbra

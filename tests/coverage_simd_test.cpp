@@ -1,0 +1,72 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+#include "renderer/hider/coverage_simd.h"
+#include "renderer/util/random.h"
+
+using namespace penumbra;
+
+namespace {
+
+// The batched test's answers for `samples`, lane by lane, against insideQuad's.
+int disagreements(const Vec2 q[4], const std::vector<Vec2> &samples) {
+    QuadEdges edges{q[0], q[1], q[2], q[3]};
+    int wrong = 0;
+    for (size_t k = 0; k < samples.size(); k += SampleLanes) {
+        alignas(xsimd::default_arch::alignment()) float x[SampleLanes], y[SampleLanes];
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            const Vec2 &s = samples[std::min(k + l, samples.size() - 1)];
+            x[l] = s.x, y[l] = s.y;
+        }
+        unsigned in =
+            laneMask(edges.inside(FloatBatch::load_aligned(x), FloatBatch::load_aligned(y)));
+        for (size_t l = 0; l < SampleLanes && k + l < samples.size(); ++l)
+            wrong += bool(in & (1u << l)) != insideQuad(q[0], q[1], q[2], q[3], samples[k + l]);
+    }
+    return wrong;
+}
+
+}  // namespace
+
+TEST_CASE("the batched sample test agrees with the scalar one to the bit") {
+    Rng rng(7);
+    auto f = [&](float lo, float hi) { return lo + (hi - lo) * rng.uniform(); };
+    int quads = 0, wrong = 0, inside = 0;
+    for (int t = 0; t < 2000; ++t) {
+        // Convex, concave, bow-tie and degenerate quads, and samples on their corners and edges
+        // (exactly representable midpoints), on horizontal edges and at random.
+        Vec2 q[4];
+        for (Vec2 &p : q) p = Vec2(std::round(f(0, 8)) / 4, std::round(f(0, 8)) / 4);
+        if (t % 5 == 0) q[1].y = q[0].y;  // a horizontal edge
+        if (t % 7 == 0) q[3] = q[2];      // a collapsed edge
+        if (t % 11 == 0)
+            for (Vec2 &p : q) p = Vec2(f(-1e3f, 1e3f), f(-1e-3f, 1e-3f));  // a sliver
+        std::vector<Vec2> samples;
+        for (int a = 0; a < 4; ++a) {
+            samples.push_back(q[a]);
+            for (int b = 0; b < 4; ++b) samples.push_back(0.5f * (q[a] + q[b]));
+        }
+        for (int k = 0; k < 40; ++k) samples.push_back(Vec2(f(-0.5f, 2.5f), f(-0.5f, 2.5f)));
+        for (const Vec2 &s : samples) inside += insideQuad(q[0], q[1], q[2], q[3], s);
+        wrong += disagreements(q, samples);
+        ++quads;
+    }
+    CHECK(wrong == 0);
+    CHECK(inside > 10000);  // the cases include many hits, not only misses
+}
+
+TEST_CASE("the batched sample test rejects what is not a number, as the scalar one does") {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    Vec2 square[4] = {Vec2(0, 0), Vec2(1, 0), Vec2(0, 1), Vec2(1, 1)};
+    std::vector<Vec2> samples = {Vec2(nan, 0.5f), Vec2(0.5f, nan), Vec2(inf, 0.5f),
+                                 Vec2(-inf, 0.5f), Vec2(0.5f, 0.5f)};
+    CHECK(disagreements(square, samples) == 0);
+    Vec2 broken[4] = {Vec2(0, 0), Vec2(nan, 0), Vec2(0, 1), Vec2(1, inf)};
+    CHECK(disagreements(broken, samples) == 0);
+    QuadEdges edges{square[0], square[1], square[2], square[3]};
+    CHECK(laneMask(edges.inside(FloatBatch(0.5f), FloatBatch(0.5f))) == (1u << SampleLanes) - 1);
+    CHECK(laneMask(edges.inside(FloatBatch(nan), FloatBatch(0.5f))) == 0);
+}
