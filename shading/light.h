@@ -2,7 +2,6 @@
 // it: nothing, shadow maps, or shadow rays). Lights live in world space.
 #pragma once
 
-#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
@@ -11,6 +10,7 @@
 #include "renderer/scene/declarations.h"
 #include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
+#include "renderer/util/perthread.h"
 
 namespace penumbra {
 
@@ -25,19 +25,30 @@ struct LightCounters {
     double seconds = 0;
 };
 
-// Thread-safe accumulation of LightCounters inside a light.
+// LightCounters inside a light, counted per thread (see PerThread).
 class LookupCounter {
   public:
     using Clock = std::chrono::steady_clock;
     void add(uint64_t lookups, Clock::time_point a, Clock::time_point b) const {
-        lookups_ += lookups;
-        nanos_ += std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
+        Counts &c = counts_.local();
+        c.lookups += lookups;
+        c.time.add(a, b);
     }
-    LightCounters value() const { return {lookups_.load(), double(nanos_.load()) * 1e-9}; }
+    LightCounters value() const {
+        Counts c = counts_.sum();
+        return {c.lookups, c.time.seconds()};
+    }
 
   private:
-    mutable std::atomic<uint64_t> lookups_{0};
-    mutable std::atomic<int64_t> nanos_{0};
+    struct Counts {
+        uint64_t lookups = 0;
+        StageNanos time;
+        Counts &operator+=(const Counts &o) {
+            lookups += o.lookups, time += o.time;
+            return *this;
+        }
+    };
+    PerThread<Counts> counts_;
 };
 
 // The light samples of a batch, count per point: sample k of point i arrives along

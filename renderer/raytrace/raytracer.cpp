@@ -159,7 +159,7 @@ void RayTracer::follow(int n, const Path *paths, int depth, PathResults &out) co
             }
             if (attr.surface->readsTextures()) rayFootprints(prim, pts);
             shadeBatch(pts, attr, setup, depth, batchValues);
-            shaded_ += uint64_t(m);
+            counts_.local().shaded += uint64_t(m);
             for (int j = 0; j < m; ++j) {
                 int k = order[g0 + j], path = active[k];
                 const RayHit &h = hits[k];
@@ -198,8 +198,9 @@ void RayTracer::occluded(int n, const ShadowRay *rays, uint8_t *blocked) const {
         float offset = scene_.offset(o);
         blocked[i] = r.tfar > offset && scene_.occluded(o, r.dir, offset, r.tfar, r.time);
     }
-    rays_[int(RayKind::Shadow)] += uint64_t(n);
-    nanos_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    Counts &c = counts_.local();
+    c.rays[int(RayKind::Shadow)] += uint64_t(n);
+    c.time.add(t0, Clock::now());
 }
 
 void RayTracer::trace(int n, const TraceRay *rays, RayKind kind, int depth, Color *radiance,
@@ -209,7 +210,7 @@ void RayTracer::trace(int n, const TraceRay *rays, RayKind kind, int depth, Colo
         std::fill(hit, hit + n, 0);
         return;
     }
-    rays_[int(kind)] += uint64_t(n);
+    counts_.local().rays[int(kind)] += uint64_t(n);
     std::vector<Path> paths(n);
     for (int i = 0; i < n; ++i) {
         const TraceRay &r = rays[i];
@@ -249,8 +250,9 @@ class CameraRays : public VisibilityMethod {
     }
 
     void addStats(FrameStats &stats) const override {
-        stats.rays[int(RayKind::Camera)] += cameraRays_;
-        stats.hide += double(nanos_.load()) * 1e-9;
+        Counts c = counts_.sum();
+        stats.rays[int(RayKind::Camera)] += c.rays;
+        stats.hide += c.time.seconds();
     }
 
   private:
@@ -316,14 +318,22 @@ class CameraRays : public VisibilityMethod {
                     results.depth[traced[t]] = z1;
             }
         }
-        cameraRays_ += traced.size();
-        nanos_ += std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+        Counts &c = counts_.local();
+        c.rays += traced.size();
+        c.time.add(t0, Clock::now());
     }
 
     const RayTracer &tracer_;
     const FrameContext &frame_;
-    std::atomic<uint64_t> cameraRays_{0};
-    std::atomic<int64_t> nanos_{0};
+    struct Counts {  // camera rays and time tracing them, per thread
+        uint64_t rays = 0;
+        StageNanos time;
+        Counts &operator+=(const Counts &o) {
+            rays += o.rays, time += o.time;
+            return *this;
+        }
+    };
+    PerThread<Counts> counts_;
 };
 
 }  // namespace
@@ -333,9 +343,10 @@ std::unique_ptr<VisibilityMethod> RayTracer::cameraRays() {
 }
 
 void RayTracer::addStats(FrameStats &stats) const {
-    for (int k = 1; k < int(RayKind::Count); ++k) stats.rays[k] += rays_[k];
-    stats.shadedPoints += shaded_;
-    stats.rayThreadSeconds += double(nanos_.load()) * 1e-9;
+    Counts c = counts_.sum();
+    for (int k = 1; k < int(RayKind::Count); ++k) stats.rays[k] += c.rays[k];
+    stats.shadedPoints += c.shaded;
+    stats.rayThreadSeconds += c.time.seconds();
 }
 
 }  // namespace penumbra

@@ -4,12 +4,12 @@
 // by primitive, by the same shaders as grid vertices, each at its own sample's time.
 #pragma once
 
-#include <atomic>
 #include <memory>
 
 #include "renderer/raytrace/rayscene.h"
 #include "renderer/render/frame.h"
 #include "renderer/render/visibility.h"
+#include "renderer/util/perthread.h"
 #include "shading/rays.h"
 
 namespace penumbra {
@@ -49,8 +49,17 @@ class RayTracer : public RayQueries {
     ShadingSetup primary_, secondary_;  // camera hits write output variables; the rest do not
     ChannelLayout noOutputs_;
     int maxDepth_;
-    mutable std::atomic<uint64_t> rays_[int(RayKind::Count)] = {}, shaded_{0};
-    mutable std::atomic<int64_t> nanos_{0};
+    // Rays by kind, points shaded and time tracing, per thread (counting is not a change).
+    struct Counts {
+        uint64_t rays[int(RayKind::Count)] = {}, shaded = 0;
+        StageNanos time;
+        Counts &operator+=(const Counts &o) {
+            for (int k = 0; k < int(RayKind::Count); ++k) rays[k] += o.rays[k];
+            shaded += o.shaded, time += o.time;
+            return *this;
+        }
+    };
+    PerThread<Counts> counts_;
 };
 
 }  // namespace penumbra

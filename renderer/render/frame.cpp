@@ -11,6 +11,7 @@
 #include "renderer/film/output.h"
 #include "renderer/raytrace/raytracer.h"
 #include "renderer/reyes/reyes.h"
+#include "renderer/util/perthread.h"
 
 namespace penumbra {
 
@@ -187,7 +188,16 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         bw = std::max(bw, 32), bh = std::max(bh, 32);
     }
     int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
-    std::atomic<uint64_t> samples{0};
+    // Samples taken and time filtering, per thread.
+    struct Counts {
+        uint64_t samples = 0;
+        StageNanos filter;
+        Counts &operator+=(const Counts &o) {
+            samples += o.samples, filter += o.filter;
+            return *this;
+        }
+    };
+    PerThread<Counts> counts;
     // Adaptive sampling's account: pixels by batches taken, squared estimated errors.
     const ChannelLayout::Aov *countAov = frame.layout.find("samplecount"),
                              *varianceAov = frame.layout.find("variance");
@@ -205,7 +215,6 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     double errorMax = 0;
     std::vector<double> errorSquares;  // per bucket, summed in bucket order afterwards
     std::mutex statsMutex;
-    std::atomic<int64_t> filterNanos{0};
     std::atomic<int> bucketsDone{0};
     int bucketCount = bx * by;
     errorSquares.assign(size_t(bucketCount), 0.0);
@@ -243,9 +252,9 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                         if (countAov) frame.film.setAov(px, py, countAov->offset, float(count));
                         if (varianceAov) frame.film.setAov(px, py, varianceAov->offset, variance);
                     }
-                filterNanos +=
-                    std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
-                samples += taken;
+                Counts &c = counts.local();
+                c.filter.add(t0, Clock::now());
+                c.samples += taken;
                 if (adaptive.enabled()) {
                     std::lock_guard lock(statsMutex);
                     for (size_t b = 0; b < histogram.size(); ++b)
@@ -302,9 +311,10 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     }
     auto end = Clock::now();
     stats.output = seconds(t0, end);
-    stats.filter = double(filterNanos.load()) * 1e-9;
+    Counts counted = counts.sum();
+    stats.filter = counted.filter.seconds();
     stats.total = seconds(start, end);
-    stats.samples = samples;
+    stats.samples = counted.samples;
     if (adaptive.enabled()) {
         stats.adaptive.targetVariance = adaptive.variance;
         stats.adaptive.samplesPerBatch = frame.sampling.perPixel();

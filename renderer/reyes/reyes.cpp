@@ -10,6 +10,7 @@
 #include "renderer/dicing/dicer.h"
 #include "renderer/render/memory.h"
 #include "renderer/reyes/shadegrid.h"
+#include "renderer/util/perthread.h"
 
 namespace penumbra {
 
@@ -17,13 +18,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Atomic seconds accumulated over worker threads.
-struct StageTimer {
-    std::atomic<int64_t> nanos{0};
-    void add(Clock::time_point a, Clock::time_point b) {
-        nanos += std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
+// What a thread's buckets did, summed over threads after the last bucket.
+struct ReyesCounters {
+    StageNanos dice, shade, hide;
+    uint64_t grids = 0, micropolygons = 0, shaded = 0, tests = 0, hits = 0, culled = 0;
+    ReyesCounters &operator+=(const ReyesCounters &o) {
+        dice += o.dice, shade += o.shade, hide += o.hide;
+        grids += o.grids, micropolygons += o.micropolygons, shaded += o.shaded;
+        tests += o.tests, hits += o.hits, culled += o.culled;
+        return *this;
     }
-    double secondsValue() const { return double(nanos.load()) * 1e-9; }
 };
 
 // A piece's grid, diced and shaded by the first bucket that needs it and freed after the last.
@@ -61,7 +65,7 @@ class Reyes : public VisibilityMethod {
         tbb::parallel_for(size_t(0), prims.size(), [&](size_t i) {
             auto t0 = Clock::now();
             dicer_.split(prims[i], perPrimitive[i]);
-            diceTime_.add(t0, Clock::now());
+            counters_.local().dice.add(t0, Clock::now());
             if ((total += perPrimitive[i].size()) > budget)
                 throw RibError(prims[i].primitive->where,
                                "the frame dices into more than " + std::to_string(budget) +
@@ -75,6 +79,7 @@ class Reyes : public VisibilityMethod {
     void renderBucket(const Bucket &bucket, BucketSampler &sampler) override {
         const SampleSet *first = sampler.next();
         Hider hider(frame_.hiding, *first);
+        ReyesCounters &count = counters_.local();
         // Adaptive sampling tests the bucket's grids again for every batch: it keeps them.
         std::vector<std::pair<std::shared_ptr<ShadedGrid>, Bounds2f>> kept;
         // Occlusion culling: pieces come nearest first, and one wholly behind the farthest
@@ -84,39 +89,40 @@ class Reyes : public VisibilityMethod {
         const bool cull = !sampler.adaptive() && frame_.hiding.depthFilter == DepthFilter::Min;
         for (int p : bucketPieces_[bucket.index]) {
             if (cull && hidden(pieces_[p], hider)) {
-                ++culled_;
+                ++count.culled;
                 release(p);
                 continue;
             }
-            std::shared_ptr<ShadedGrid> grid = shaded(p);
+            std::shared_ptr<ShadedGrid> grid = shaded(p, count);
             auto t0 = Clock::now();
             if (grid) hider.insert(grid->micro());
-            hideTime_.add(t0, Clock::now());
+            count.hide.add(t0, Clock::now());
             if (grid && sampler.adaptive()) kept.emplace_back(grid, pieces_[p].rasterBound);
             release(p);
         }
-        finish(hider, sampler);
+        finish(hider, sampler, count);
         while (const SampleSet *set = sampler.next()) {
             auto t0 = Clock::now();
             Hider more(frame_.hiding, *set);
             Bounds2f active = activeBound(*set);
             for (const auto &[grid, bound] : kept)
                 if (overlaps(bound, active)) more.insert(grid->micro());
-            hideTime_.add(t0, Clock::now());
-            finish(more, sampler);
+            count.hide.add(t0, Clock::now());
+            finish(more, sampler, count);
         }
     }
 
     void addStats(FrameStats &stats) const override {
-        stats.dice += diceTime_.secondsValue();
-        stats.shade += shadeTime_.secondsValue();
-        stats.hide += hideTime_.secondsValue();
-        stats.grids += grids_;
-        stats.micropolygons += micropolygons_;
-        stats.shadedPoints += shaded_;
-        stats.sampleTests += tests_;
-        stats.sampleHits += hits_;
-        stats.piecesCulled += culled_;
+        ReyesCounters c = counters_.sum();
+        stats.dice += c.dice.seconds();
+        stats.shade += c.shade.seconds();
+        stats.hide += c.hide.seconds();
+        stats.grids += c.grids;
+        stats.micropolygons += c.micropolygons;
+        stats.shadedPoints += c.shaded;
+        stats.sampleTests += c.tests;
+        stats.sampleHits += c.hits;
+        stats.piecesCulled += c.culled;
     }
 
   private:
@@ -127,8 +133,8 @@ class Reyes : public VisibilityMethod {
         // (A relative margin: the piece's depth bound is sampled, with a curvature pad.)
         return !std::isinf(depth) && piece.minZ > depth * (1 + 1e-5f) + 1e-6f;
     }
-    // Piece p's grid: diced and shaded by the first bucket that asks.
-    std::shared_ptr<ShadedGrid> shaded(int p) {
+    // Piece p's grid: diced and shaded by the first bucket that asks (which counts it).
+    std::shared_ptr<ShadedGrid> shaded(int p, ReyesCounters &count) {
         PieceSlot &slot = slots_[p];
         std::lock_guard lock(slot.mutex);
         if (!slot.done) {
@@ -137,14 +143,14 @@ class Reyes : public VisibilityMethod {
             auto t1 = Clock::now();
             slot.grid =
                 std::make_shared<ShadedGrid>(shadeGrid(diced, frame_.camera, frame_.shading));
-            shadeTime_.add(t1, Clock::now());
-            diceTime_.add(t0, t1);
-            ++grids_;
-            micropolygons_ += uint64_t(diced.nu) * diced.nv;
+            count.shade.add(t1, Clock::now());
+            count.dice.add(t0, t1);
+            ++count.grids;
+            count.micropolygons += uint64_t(diced.nu) * diced.nv;
             // (A blurred grid is shaded on its coarser shading grid.)
             int su = diced.shadeNu > 0 ? std::min(diced.shadeNu, diced.nu) : diced.nu;
             int sv = diced.shadeNv > 0 ? std::min(diced.shadeNv, diced.nv) : diced.nv;
-            shaded_ += uint64_t(su + 1) * (sv + 1);
+            count.shaded += uint64_t(su + 1) * (sv + 1);
             slot.done = true;
         }
         return slot.grid;
@@ -157,12 +163,12 @@ class Reyes : public VisibilityMethod {
             slot.grid.reset();
         }
     }
-    void finish(Hider &hider, BucketSampler &sampler) {
+    static void finish(Hider &hider, BucketSampler &sampler, ReyesCounters &count) {
         auto t0 = Clock::now();
         hider.resolve();
-        hideTime_.add(t0, Clock::now());
-        tests_ += hider.counters().sampleTests;
-        hits_ += hider.counters().sampleHits;
+        count.hide.add(t0, Clock::now());
+        count.tests += hider.counters().sampleTests;
+        count.hits += hider.counters().sampleHits;
         sampler.add(std::move(hider.results()));
     }
     // The raster bound of a batch's pixels, grown by a pixel (a bound touching a pixel's edge).
@@ -221,8 +227,7 @@ class Reyes : public VisibilityMethod {
     std::vector<Piece> pieces_;
     std::vector<std::vector<int>> bucketPieces_;
     std::unique_ptr<PieceSlot[]> slots_;
-    StageTimer diceTime_, shadeTime_, hideTime_;
-    std::atomic<uint64_t> grids_{0}, micropolygons_{0}, shaded_{0}, tests_{0}, hits_{0}, culled_{0};
+    PerThread<ReyesCounters> counters_;
 };
 
 }  // namespace
