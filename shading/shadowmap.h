@@ -41,6 +41,7 @@ class ShadowMap {
     // texels covers the shutter); lookups filter over 4 texels at least, to average the times.
     void setTimeSampled(bool t) { timeSampled_ = t; }
     int width() const { return w_; }
+    size_t bytes() const { return sizeof(*this) + depth_.capacity() * sizeof(float); }
     int height() const { return h_; }
 
   private:

@@ -29,10 +29,19 @@ TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string
     system_->attribute("automip", 1);
 }
 
-void TextureService::startFrame() {
+void TextureService::startFrame(double cacheMB) {
     OIIO::TextureSystem *system = OIIO::TextureSystem::create(true);
     system->invalidate_all(true);
+    system->attribute("max_memory_MB", float(cacheMB));
     OIIO::TextureSystem::destroy(system);
+}
+
+uint64_t TextureService::cacheBytes() {
+    OIIO::TextureSystem *system = OIIO::TextureSystem::create(true);
+    long long used = 0;
+    if (!system->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used)) used = 0;
+    OIIO::TextureSystem::destroy(system);
+    return uint64_t(std::max(0ll, used));
 }
 
 TextureService::~TextureService() { OIIO::TextureSystem::destroy(system_); }

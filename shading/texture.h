@@ -29,8 +29,11 @@ class TextureService {
     ~TextureService();
     TextureService(const TextureService &) = delete;
     // Every view of a run shares OIIO's one TextureSystem and its cache; files may change
-    // between frames (MakeTexture, a rewritten map), so each frame starts by calling this.
-    static void startFrame();
+    // between frames (MakeTexture, a rewritten map), so each frame starts by calling this. The
+    // cache then holds at most `cacheMB` of texture tiles (Option "limits" "texturememory").
+    static void startFrame(double cacheMB);
+    // What OIIO's texture cache holds now, in bytes.
+    static uint64_t cacheBytes();
     TextureService &operator=(const TextureService &) = delete;
 
     // Filtered lookup of nchannels (1..4); false and `out` unchanged when the map is missing.

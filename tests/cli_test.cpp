@@ -61,6 +61,10 @@ TEST_CASE("a good file renders with exit 0 and writes its display") {
     std::string json((std::istreambuf_iterator<char>(s)), {});
     CHECK(json.find("\"sample_tests\"") != std::string::npos);
     CHECK(json.find("\"memory_peak_bytes\"") != std::string::npos);
+    // What the command held before its first frame (its libraries): a real count, not 0.
+    size_t at = json.find("\"at_start\": ");
+    REQUIRE(at != std::string::npos);
+    CHECK(std::stoull(json.substr(at + 12)) > (1u << 20));
 }
 
 TEST_CASE(

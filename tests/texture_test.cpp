@@ -33,7 +33,7 @@ TEST_CASE("texture lookups from many threads at once find each name's own file")
         test::writeConstantImage(names.back(), 8, 8, values[i]);
     }
     Diagnostics quiet;
-    TextureService::startFrame();
+    TextureService::startFrame(256);
     TextureService textures(quiet);
     std::atomic<int> wrong{0};
     // The first lookups of each name race with each other: one resolves it, the rest wait.
@@ -51,13 +51,13 @@ TEST_CASE("a texture rewritten between frames is read afresh by the next frame")
     std::string name = dir.path("t.tif");
     Diagnostics quiet;
     test::writeConstantImage(name, 8, 8, 0.25f);
-    TextureService::startFrame();
+    TextureService::startFrame(256);
     {
         TextureService textures(quiet);
         CHECK(lookup(textures, name) == Approx(0.25f).margin(1e-3));
     }
     test::writeConstantImage(name, 8, 8, 0.75f);
-    TextureService::startFrame();
+    TextureService::startFrame(256);
     TextureService textures(quiet);
     CHECK(lookup(textures, name) == Approx(0.75f).margin(1e-3));
 }

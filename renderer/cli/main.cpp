@@ -210,6 +210,7 @@ int main(int argc, char **argv) {
         return accuracyCommand(argc - 2, argv + 2, argv[0]);
     RenderSettings settings;
     settings.commit = PENUMBRA_GIT_COMMIT;
+    settings.residentAtStart = residentBytes();
     SequenceRequest request;
     bool quiet = false;
     for (int i = 1; i < argc; ++i) {

@@ -7,6 +7,7 @@
 #include "renderer/film/channels.h"
 #include "renderer/film/filter.h"
 #include "renderer/sampling/samples.h"
+#include "renderer/util/bytes.h"
 
 namespace penumbra {
 
@@ -43,6 +44,7 @@ class Film {
         samplesPerPixel_ = std::max(samplesPerPixel, 1);
     }
     bool hasDeepSamples() const { return !deep_.empty(); }
+    size_t bytes() const { return heapBytes(data_) + heapBytes(deep_); }
     const std::vector<DeepSample> &deepSamples(int x, int y) const {
         return deep_[size_t(y) * xres_ + x];
     }

@@ -451,4 +451,11 @@ void Hider::resolve() {
     }
 }
 
+size_t Hider::bytes() const {
+    return heapBytes(opaqueZ_) + heapBytes(secondZ_) + heapBytes(opaqueValues_) +
+           heapBytes(pixelMax_) + heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) +
+           heapBytes(firstFragment_) + heapBytes(fragments_) + heapBytes(fragmentValues_) +
+           results_.bytes() + heapBytes(candidates_);
+}
+
 }  // namespace penumbra

@@ -74,6 +74,8 @@ class Hider {
     float depth(size_t sample) const { return results_.depth[sample]; }
     const SampleSet &samples() const { return samples_; }
     const HiderCounters &counters() const { return counters_; }
+    // What it holds now: per-sample depths and values, the transparent fragments.
+    size_t bytes() const;
 
   private:
     struct Fragment {

@@ -10,8 +10,10 @@
 
 #include "renderer/film/output.h"
 #include "renderer/raytrace/raytracer.h"
+#include "renderer/render/memory.h"
 #include "renderer/reyes/reyes.h"
 #include "renderer/util/perthread.h"
+#include "shading/texture.h"
 
 namespace penumbra {
 
@@ -198,6 +200,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         }
     };
     PerThread<Counts> counts;
+    MemoryGauge sampleMemory;
     // Adaptive sampling's account: pixels by batches taken, squared estimated errors.
     const ChannelLayout::Aov *countAov = frame.layout.find("samplecount"),
                              *varianceAov = frame.layout.find("variance");
@@ -233,6 +236,8 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                 PixelRect rect = frame.film.sampleRect(bucket.pixels);
                 BucketSampler sampler(frame.sampling, adaptive, rect);
                 method->renderBucket(bucket, sampler);
+                const uint64_t sampleBytes = sampler.bytes();
+                sampleMemory.add(sampleBytes);
                 auto t0 = Clock::now();
                 frame.film.addSamples(sampler.samples(), sampler.results(), bucket.pixels,
                                       sampler.weights());
@@ -255,6 +260,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                 Counts &c = counts.local();
                 c.filter.add(t0, Clock::now());
                 c.samples += taken;
+                sampleMemory.remove(sampleBytes);
                 if (adaptive.enabled()) {
                     std::lock_guard lock(statsMutex);
                     for (size_t b = 0; b < histogram.size(); ++b)
@@ -325,6 +331,10 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         stats.adaptive.estimatedMaxError = std::sqrt(errorMax);
     }
     stats.memoryPeakBytes = peakResidentBytes();
+    stats.memory.atStart = settings.residentAtStart;
+    stats.memory.film = frame.film.bytes();
+    stats.memory.samples = sampleMemory.peak();
+    stats.memory.textureCache = TextureService::cacheBytes();
     stats.raytraced = frame.hider == HiderKind::RayTrace;
     for (size_t l = 0; l < scene.lights.size(); ++l) {
         LightStats s = l < lights.stats.size() ? lights.stats[l] : LightStats{};
@@ -334,6 +344,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
             s.lookups = c.lookups;
             s.lookupSeconds = c.seconds;
         }
+        stats.memory.shadowMaps += s.mapBytes;
         stats.lights.push_back(s);
     }
     return {stats, std::make_shared<Film>(std::move(frame.film))};

@@ -36,9 +36,10 @@ Bounds3f sceneBox(const Scene &scene, const WorldPoints &points, int excludeArea
 
 struct MapTally {
     LightStats &stats;
-    void count(MapSource s) {
+    void count(MapSource s, const ShadowMap &map) {
         if (s == MapSource::Rendered) ++stats.maps;
         if (s == MapSource::Reused) ++stats.mapsReused;
+        stats.mapBytes += map.bytes();
     }
 };
 
@@ -61,7 +62,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         view.lightFromWorld = lookAt(from, to);
         view.fov = std::clamp(2 * cone * 180 / Pi * 1.1f, 5.0f, 170.0f);
         maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
-        tally.count(cached);
+        tally.count(cached, *maps.back());
     } else if (kind == "distant") {
         // An orthographic view along the light over the whole scene, its eye outside it.
         Bounds3f b = sceneBox(scene, points, -1);
@@ -73,7 +74,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
         view.lightFromWorld = lookAt(centre - dir * (2 * radius), centre);
         view.halfWidth = radius * 1.01f;
         maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
-        tally.count(cached);
+        tally.count(cached, *maps.back());
     } else if (kind == "point") {
         // Six 90-degree faces (px nx py ny pz nz), a little wider so that their seams overlap.
         const Vec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
@@ -81,7 +82,7 @@ std::vector<std::shared_ptr<const ShadowMap>> standardMaps(const Scene &scene,
             view.lightFromWorld = lookAt(from, from + a);
             view.fov = 92;
             maps.push_back(renderDepthMap(scene, view, settings, diagnostics, points, &cached));
-            tally.count(cached);
+            tally.count(cached, *maps.back());
         }
     }
     return maps;
@@ -125,7 +126,7 @@ AreaShadowMaps areaMaps(const Scene &scene, int index, const Emitter &emitter, b
             MapSource cached = MapSource::Rendered;
             shadows.maps.push_back(
                 renderDepthMap(scene, view, settings, diagnostics, points, &cached));
-            tally.count(cached);
+            tally.count(cached, *shadows.maps.back());
             // The stratum's half extent along the map's axes, from its corners.
             Bounds3f extent;
             for (int k = 0; k < 4; ++k) {

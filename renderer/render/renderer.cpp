@@ -94,7 +94,7 @@ FrameResult renderFrame(const Scene &input, const RenderSettings &settings,
                                        : int(std::max(1u, std::thread::hardware_concurrency()));
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     auto start = Clock::now();
-    TextureService::startFrame();
+    TextureService::startFrame(input.options.textureMemoryKB / 1024);
     HiderKind hider = frameHider(input.options, settings);
     // Procedurals the frame can see are read now; the others never are.
     ProceduralCounts procedurals;

@@ -33,6 +33,7 @@ struct RenderSettings {
     std::string outputOverride;
     std::optional<HiderKind> hider;  // --hider: overrides the RIB's Hider in every frame
     std::string commit;              // the build's git commit, for image metadata
+    uint64_t residentAtStart = 0;    // the command's resident bytes at its start, for --stats
     // Depth maps kept across the frames of a sequence (owned by the caller), or none.
     MapCache *mapCache = nullptr;
     // Ray-tracing geometry kept across the frames of a sequence (owned by the caller), or none.

@@ -14,6 +14,13 @@ uint64_t peakResidentBytes() {
     return 0;
 }
 
+uint64_t residentBytes() {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+    return 0;
+}
+
 namespace {
 
 // A JSON string literal: quotes, backslashes and control characters escaped.
@@ -123,7 +130,13 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
               << ", \"lookups\": " << s.lookups << ", \"lookup_time_s\": " << s.lookupSeconds
               << "}";
         }
-        o << "], \"memory_peak_bytes\": " << f.memoryPeakBytes << "}";
+        const MemoryStats &m = f.memory;
+        o << "], \"memory_peak_bytes\": " << f.memoryPeakBytes
+          << ", \"memory\": {\"peak\": " << f.memoryPeakBytes << ", \"at_start\": " << m.atStart
+          << ", \"film\": " << m.film << ", \"samples\": " << m.samples
+          << ", \"hiders\": " << m.hiders << ", \"grids\": " << m.grids
+          << ", \"pieces\": " << m.pieces << ", \"shadow_maps\": " << m.shadowMaps
+          << ", \"texture_cache\": " << m.textureCache << "}}";
     }
     o << "]";
     if (sequence) {

@@ -16,6 +16,7 @@ struct LightStats {
     double mapSeconds = 0;
     uint64_t lookups = 0;
     double lookupSeconds = 0;
+    uint64_t mapBytes = 0;  // its automatic maps' depths, held for the frame
 };
 
 // Adaptive sampling (PixelVariance): where the samples went and the error they leave.
@@ -24,6 +25,19 @@ struct AdaptiveStats {
     int samplesPerBatch = 0;
     std::vector<uint64_t> pixelsByBatches;            // [b]: pixels that took b + 1 batches
     double estimatedRmse = 0, estimatedMaxError = 0;  // of the pixels' values, as estimated
+};
+
+// What the frame held, by what held it (bytes), for --stats "memory". Peaks over the frame
+// where the holders come and go (bucket samples, grids); sizes at the frame's end otherwise.
+struct MemoryStats {
+    uint64_t atStart = 0;       // resident when the command started: libraries, their start-up
+    uint64_t film = 0;          // the filtered image (and its deep samples)
+    uint64_t samples = 0;       // the buckets in flight: samples and what they saw
+    uint64_t hiders = 0;        // the buckets in flight: the hiders' depths, values, fragments
+    uint64_t grids = 0;         // shaded grids alive at once
+    uint64_t pieces = 0;        // split pieces and the buckets' lists of them
+    uint64_t shadowMaps = 0;    // the lights' automatic shadow maps
+    uint64_t textureCache = 0;  // OIIO's texture tiles, at the frame's end
 };
 
 struct FrameStats {
@@ -46,6 +60,7 @@ struct FrameStats {
     uint64_t rays[4] = {0, 0, 0, 0};  // camera, shadow, reflection, refraction (RayKind order)
     uint64_t rayGeometries = 0, rayGeometriesReused = 0, rayTriangles = 0;
     uint64_t memoryPeakBytes = 0;
+    MemoryStats memory;
     uint64_t shapesReused = 0;  // geometry requests given the previous frame's shapes
     AdaptiveStats adaptive;
 };
@@ -64,5 +79,6 @@ struct SequenceStats {
 std::string statsJson(const std::vector<FrameStats> &frames,
                       const SequenceStats *sequence = nullptr);
 uint64_t peakResidentBytes();
+uint64_t residentBytes();  // now
 
 }  // namespace penumbra

@@ -34,6 +34,7 @@ struct ReyesCounters {
 struct PieceSlot {
     std::mutex mutex;
     std::shared_ptr<ShadedGrid> grid;
+    uint64_t bytes = 0;  // the grid's, while it lives
     bool done = false;
     std::atomic<int> buckets{0};
 };
@@ -100,6 +101,9 @@ class Reyes : public VisibilityMethod {
             if (grid && sampler.adaptive()) kept.emplace_back(grid, pieces_[p].rasterBound);
             release(p);
         }
+        // (At its largest, once every grid is in; it goes with the bucket.)
+        const uint64_t hiderBytes = hider.bytes();
+        hiderMemory_.add(hiderBytes);
         finish(hider, sampler, count);
         while (const SampleSet *set = sampler.next()) {
             auto t0 = Clock::now();
@@ -110,6 +114,7 @@ class Reyes : public VisibilityMethod {
             count.hide.add(t0, Clock::now());
             finish(more, sampler, count);
         }
+        hiderMemory_.remove(hiderBytes);
     }
 
     void addStats(FrameStats &stats) const override {
@@ -123,6 +128,11 @@ class Reyes : public VisibilityMethod {
         stats.sampleTests += c.tests;
         stats.sampleHits += c.hits;
         stats.piecesCulled += c.culled;
+        stats.memory.grids = std::max(stats.memory.grids, gridMemory_.peak());
+        stats.memory.hiders = std::max(stats.memory.hiders, hiderMemory_.peak());
+        size_t pieces =
+            heapBytes(pieces_) + heapBytes(bucketPieces_) + pieces_.size() * sizeof(PieceSlot);
+        stats.memory.pieces = std::max(stats.memory.pieces, uint64_t(pieces));
     }
 
   private:
@@ -145,6 +155,8 @@ class Reyes : public VisibilityMethod {
                 std::make_shared<ShadedGrid>(shadeGrid(diced, frame_.camera, frame_.shading));
             count.shade.add(t1, Clock::now());
             count.dice.add(t0, t1);
+            slot.bytes = slot.grid->bytes();
+            gridMemory_.add(slot.bytes);
             ++count.grids;
             count.micropolygons += uint64_t(diced.nu) * diced.nv;
             // (A blurred grid is shaded on its coarser shading grid.)
@@ -161,6 +173,8 @@ class Reyes : public VisibilityMethod {
         if (--slot.buckets == 0) {
             std::lock_guard lock(slot.mutex);
             slot.grid.reset();
+            gridMemory_.remove(slot.bytes);
+            slot.bytes = 0;
         }
     }
     static void finish(Hider &hider, BucketSampler &sampler, ReyesCounters &count) {
@@ -228,6 +242,7 @@ class Reyes : public VisibilityMethod {
     std::vector<std::vector<int>> bucketPieces_;
     std::unique_ptr<PieceSlot[]> slots_;
     PerThread<ReyesCounters> counters_;
+    MemoryGauge gridMemory_, hiderMemory_;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "renderer/hider/hider.h"
 #include "renderer/scene/camera.h"
 #include "renderer/shade/shadebatch.h"
+#include "renderer/util/bytes.h"
 
 namespace penumbra {
 
@@ -21,6 +22,10 @@ struct ShadedGrid {
     std::vector<std::vector<Vec3>> raster;   // per key: raster x, y and camera z
     std::vector<std::vector<Vec3>> cameraP;  // per key, for moving grids
     MicroGrid micro() const;
+    size_t bytes() const {
+        return sizeof(*this) + heapBytes(Ci) + heapBytes(Oi) + heapBytes(channels) +
+               heapBytes(skip) + heapBytes(raster) + heapBytes(cameraP);
+    }
 };
 
 ShadedGrid shadeGrid(const Grid &grid, const Camera &camera, const ShadingSetup &setup);

@@ -300,6 +300,13 @@ bool RiContext::handleOptions(const Request &req) {
                     throw RibError(req.where, "Option \"limits\" \"memory\" is in MB, at least 16");
                 o.memoryLimitMB = m->floats[0];
             }
+            if (const Param *t = p.find("texturememory"); t && !t->floats.empty()) {
+                if (!(t->floats[0] >= 1024) || t->floats[0] > 1024.0 * 1024 * 1024)
+                    throw RibError(req.where,
+                                   "Option \"limits\" \"texturememory\" is in KB, "
+                                   "from 1024 (1 MB) to 1 TB");
+                o.textureMemoryKB = t->floats[0];
+            }
             if (const Param *t = p.find("programtimeout"); t && !t->floats.empty()) {
                 if (!(t->floats[0] > 0) || t->floats[0] > 86400)
                     throw RibError(req.where,

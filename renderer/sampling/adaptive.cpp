@@ -191,4 +191,13 @@ void BucketSampler::merge() {
     results_.clear();
 }
 
+size_t BucketSampler::bytes() const {
+    size_t n = current_.bytes() + merged_.bytes() + mergedResults_.bytes() + heapBytes(weights_);
+    for (const SampleSet &s : sets_) n += s.bytes();
+    for (const SampleResults &r : results_) n += r.bytes();
+    return n + heapBytes(batches_) + heapBytes(sampleSum_) + heapBytes(sampleSquares_) +
+           heapBytes(batchMeans_) + heapBytes(meanVariance_) + heapBytes(estimate_) +
+           heapBytes(varying_) + heapBytes(done_);
+}
+
 }  // namespace penumbra

@@ -44,6 +44,8 @@ class BucketSampler {
     // estimated variance of the pixel's value (the larger of its channels r g b a).
     int sampleCount(size_t pixel) const { return batches_[pixel] * perPixel_; }
     float variance(size_t pixel) const { return estimate_[pixel]; }
+    // What it holds now: its batches' samples and results, and the merged ones.
+    size_t bytes() const;
 
   private:
     void estimate(const SampleSet &set, const SampleResults &results);

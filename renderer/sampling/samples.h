@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/util/bytes.h"
 #include "renderer/util/math.h"
 
 namespace penumbra {
@@ -60,6 +61,11 @@ struct SampleSet {
     }
     size_t size() const { return x.size(); }
     bool isActive(size_t pixel) const { return active.empty() || active[pixel]; }
+    size_t bytes() const {
+        return heapBytes(active) + heapBytes(x) + heapBytes(y) + heapBytes(time) +
+               heapBytes(lensU) + heapBytes(lensV) + heapBytes(lensOrder) + heapBytes(lensStratum) +
+               heapBytes(imageOrder) + heapBytes(lensStratumBounds);
+    }
 };
 
 // What each sample of a set saw, as a visibility method leaves it for the film: composited
@@ -76,6 +82,9 @@ struct SampleResults {
         values.assign(samples * size_t(channelCount), 0.0f);
     }
     size_t size() const { return alpha.size(); }
+    size_t bytes() const {
+        return heapBytes(color) + heapBytes(alpha) + heapBytes(depth) + heapBytes(values);
+    }
 };
 
 void generateSamples(const SampleSettings &settings, const PixelRect &rect, SampleSet &out);

@@ -93,6 +93,9 @@ struct Options {
     int eyeSplits = 48;
     // Option "limits" "memory" (MB): what one frame may hold; larger is a FILE:LINE error.
     double memoryLimitMB = 8192;
+    // Option "limits" "texturememory" (KB, as PRMan's): the most texture tiles OIIO's cache
+    // keeps in memory; past it, the least recently used tiles are dropped and read again.
+    double textureMemoryKB = 256 * 1024;
     // Option "limits" "programtimeout" (s): how long a RunProgram may take to answer.
     double programTimeout = 30;
     std::map<std::string, std::vector<std::string>> searchPaths;
