@@ -70,3 +70,37 @@ TEST_CASE("the batched sample test rejects what is not a number, as the scalar o
     CHECK(laneMask(edges.inside(FloatBatch(0.5f), FloatBatch(0.5f))) == (1u << SampleLanes) - 1);
     CHECK(laneMask(edges.inside(FloatBatch(nan), FloatBatch(0.5f))) == 0);
 }
+
+TEST_CASE("the batched test of corners that move per sample agrees with the scalar one") {
+    Rng rng(11);
+    auto f = [&](float lo, float hi) { return lo + (hi - lo) * rng.uniform(); };
+    int wrong = 0, inside = 0;
+    for (int t = 0; t < 4000; ++t) {
+        // Each lane its own quad (a lens shift moves every corner), on a coarse lattice so that
+        // samples land on corners, on edges and on horizontal edges.
+        alignas(xsimd::default_arch::alignment()) float qx[4][SampleLanes], qy[4][SampleLanes],
+            sx[SampleLanes], sy[SampleLanes];
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            for (int c = 0; c < 4; ++c)
+                qx[c][l] = std::round(f(0, 8)) / 4, qy[c][l] = std::round(f(0, 8)) / 4;
+            if (t % 3 == 0) qy[1][l] = qy[0][l];
+            int c = int(f(0, 3.99f));
+            sx[l] = t % 2 ? qx[c][l] : std::round(f(-1, 9)) / 4;
+            sy[l] = t % 4 < 2 ? qy[(c + 1) % 4][l] : std::round(f(-1, 9)) / 4;
+        }
+        FloatBatch px[4], py[4];
+        for (int c = 0; c < 4; ++c)
+            px[c] = FloatBatch::load_aligned(qx[c]), py[c] = FloatBatch::load_aligned(qy[c]);
+        unsigned in = laneMask(
+            insideQuad(px, py, FloatBatch::load_aligned(sx), FloatBatch::load_aligned(sy)));
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            bool scalar =
+                insideQuad(Vec2(qx[0][l], qy[0][l]), Vec2(qx[1][l], qy[1][l]),
+                           Vec2(qx[2][l], qy[2][l]), Vec2(qx[3][l], qy[3][l]), Vec2(sx[l], sy[l]));
+            inside += scalar;
+            wrong += scalar != bool(in & (1u << l));
+        }
+    }
+    CHECK(wrong == 0);
+    CHECK(inside > 1000);
+}

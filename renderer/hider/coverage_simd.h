@@ -49,6 +49,25 @@ struct QuadEdges {
     }
 };
 
+// Lanes whose sample (x, y) lies inside that lane's own micropolygon, its corners in grid order
+// (p00, p10, p01, p11) as x[4], y[4]: insideQuad, lane by lane, for corners that move with
+// each sample (the lens shift).
+inline FloatBatch::batch_bool_type insideQuad(const FloatBatch px[4], const FloatBatch py[4],
+                                              const FloatBatch &x, const FloatBatch &y) {
+    constexpr int edges[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
+    FloatBatch::batch_bool_type in(false);
+    for (const auto &[a, b] : edges) {
+        // Oriented upward; a horizontal edge crosses nothing.
+        auto swap = py[a] > py[b];
+        FloatBatch ax = xsimd::select(swap, px[b], px[a]), ay = xsimd::select(swap, py[b], py[a]);
+        FloatBatch bx = xsimd::select(swap, px[a], px[b]), by = xsimd::select(swap, py[a], py[b]);
+        auto span = (py[a] != py[b]) & (y >= ay) & (y < by);
+        FloatBatch e = (bx - ax) * (y - ay) - (by - ay) * (x - ax);
+        in = in ^ (span & (e > FloatBatch(0.0f)));
+    }
+    return in;
+}
+
 // Bit l of the result: lane l of `b` is true.
 inline unsigned laneMask(const FloatBatch::batch_bool_type &b) {
 #if XSIMD_WITH_AVX

@@ -212,22 +212,78 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         range(lens.lo.y, lens.hi.y, settings_.lensScaleY, &r.lo.y, &r.hi.y);
         return r;
     };
+    // A sample that cannot be skipped goes on the list for the batched test (static
+    // micropolygons: the corners are the same for every sample, or shift with its lens position).
+    std::vector<uint32_t> &todo = candidates_;
+    todo.clear();
+    auto gather = [&](size_t s) {
+        if (!(earlyZ && zmin >= opaqueZ_[s])) todo.push_back(uint32_t(s));
+    };
+    alignas(xsimd::default_arch::alignment()) float lx[SampleLanes], ly[SampleLanes],
+        lu[SampleLanes], lv[SampleLanes];
+    // Loads lanes of the samples todo[k..]; past the end they repeat the last, unread.
+    auto load = [&](size_t k) {
+        size_t n = std::min(SampleLanes, todo.size() - k);
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            uint32_t s = todo[k + std::min(l, n - 1)];
+            lx[l] = S.x[s], ly[l] = S.y[s];
+            if (Lens) lu[l] = S.lensU[s], lv[l] = S.lensV[s];
+        }
+        return n;
+    };
+    // The gathered samples of a static micropolygon seen through the lens: each lane shifts
+    // the corners by its own circle of confusion, as test() does, then tests them.
+    auto testThroughLens = [&]() {
+        counters_.sampleTests += todo.size();
+        const Vec3 *P = g.positions[0];
+        FloatBatch cx[4], cy[4], wx[4], wy[4];
+        for (int c = 0; c < 4; ++c) {
+            float w = settings_.invFocalDistance - 1 / P[idx[c]].z;
+            cx[c] = FloatBatch(P[idx[c]].x), cy[c] = FloatBatch(P[idx[c]].y);
+            wx[c] = FloatBatch(w), wy[c] = FloatBatch(w);
+        }
+        const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY);
+        for (size_t k = 0; k < todo.size(); k += SampleLanes) {
+            size_t n = load(k);
+            FloatBatch u = FloatBatch::load_aligned(lu) * scaleX,
+                       v = FloatBatch::load_aligned(lv) * scaleY;
+            FloatBatch px[4], py[4];
+            for (int c = 0; c < 4; ++c) px[c] = cx[c] + u * wx[c], py[c] = cy[c] + v * wy[c];
+            unsigned in = laneMask(
+                insideQuad(px, py, FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly)));
+            for (size_t l = 0; l < n; ++l) {
+                if (!(in & (1u << l))) continue;
+                size_t s = todo[k + l];
+                Vec3 corners[4];
+                for (int c = 0; c < 4; ++c) {
+                    corners[c] = P[idx[c]];
+                    float w = settings_.invFocalDistance - 1 / corners[c].z;
+                    corners[c].x += S.lensU[s] * settings_.lensScaleX * w;
+                    corners[c].y += S.lensV[s] * settings_.lensScaleY * w;
+                }
+                covered(s, corners);
+            }
+        }
+    };
     if (Lens && !Moving && std::max(coc.x, coc.y) < 1) {
         // Nearly in focus: one widened bound is cheaper than one per lens stratum.
         forPixels(full, [&](size_t base) {
             for (int si = 0; si < N; ++si)
-                if (inside(full, base + si)) test(base + si);
+                if (inside(full, base + si)) gather(base + si);
         });
+        testThroughLens();
     } else if (Lens && !Moving) {
-        // Defocus: one bound per lens stratum, holding one sample of every pixel.
+        // Defocus: one bound per lens stratum, holding one sample of every pixel (so each
+        // sample is gathered once).
         for (int k = 0; k < N; ++k) {
             Bounds2f shift = lensShift(k);
             Bounds2f b{box.lo + shift.lo, box.hi + shift.hi};
             forPixels(b, [&](size_t base) {
                 size_t s = S.lensOrder[base + k];
-                if (inside(b, s)) test(s);
+                if (inside(b, s)) gather(s);
             });
         }
+        testThroughLens();
     } else if (Moving) {
         std::vector<Bounds2f> &shifts = shiftScratch_;
         if (Lens) {
@@ -331,8 +387,6 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         // cannot skip, then test them SampleLanes at a time (in the same order: each sample
         // once, so the order of their hits changes nothing).
         const int nx = S.nx, ny = S.ny;
-        std::vector<uint32_t> &todo = candidates_;
-        todo.clear();
         for (int py = y0; py <= y1; ++py) {
             int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
             int sy1 = std::clamp(int((box.hi.y - py) * ny), 0, ny - 1);
@@ -345,8 +399,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     for (int sx = sx0; sx <= sx1; ++sx) {
                         size_t stratum = base + sy * nx + sx;
                         size_t s = S.timeOrdered ? base + S.imageOrder[stratum] : stratum;
-                        if (inside(box, s) && !(earlyZ && zmin >= opaqueZ_[s]))
-                            todo.push_back(uint32_t(s));
+                        if (inside(box, s)) gather(s);
                     }
             }
         }
@@ -354,16 +407,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
                            g.positions[0][idx[3]]};
         const QuadEdges edges{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
-        alignas(xsimd::default_arch::alignment()) float x[SampleLanes], y[SampleLanes];
         for (size_t k = 0; k < todo.size(); k += SampleLanes) {
-            size_t n = std::min(SampleLanes, todo.size() - k);
-            for (size_t l = 0; l < SampleLanes; ++l) {
-                // (Lanes past the end repeat the last sample; their answers are not read.)
-                uint32_t s = todo[k + std::min(l, n - 1)];
-                x[l] = S.x[s], y[l] = S.y[s];
-            }
+            size_t n = load(k);
             unsigned in =
-                laneMask(edges.inside(FloatBatch::load_aligned(x), FloatBatch::load_aligned(y)));
+                laneMask(edges.inside(FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly)));
             for (size_t l = 0; l < n; ++l)
                 if (in & (1u << l)) covered(todo[k + l], v);
         }
