@@ -234,13 +234,17 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     // The gathered samples of a static micropolygon seen through the lens: each lane shifts
     // the corners by its own circle of confusion, as test() does, then tests them.
     auto testThroughLens = [&]() {
+        // (One sample, common in shadow maps' tiny micropolygons, costs less alone.)
+        if (todo.size() <= 1) {
+            if (!todo.empty()) test(todo[0]);
+            return;
+        }
         counters_.sampleTests += todo.size();
         const Vec3 *P = g.positions[0];
-        FloatBatch cx[4], cy[4], wx[4], wy[4];
+        FloatBatch cx[4], cy[4], w[4];
         for (int c = 0; c < 4; ++c) {
-            float w = settings_.invFocalDistance - 1 / P[idx[c]].z;
             cx[c] = FloatBatch(P[idx[c]].x), cy[c] = FloatBatch(P[idx[c]].y);
-            wx[c] = FloatBatch(w), wy[c] = FloatBatch(w);
+            w[c] = FloatBatch(settings_.invFocalDistance - 1 / P[idx[c]].z);
         }
         const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY);
         for (size_t k = 0; k < todo.size(); k += SampleLanes) {
@@ -248,7 +252,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             FloatBatch u = FloatBatch::load_aligned(lu) * scaleX,
                        v = FloatBatch::load_aligned(lv) * scaleY;
             FloatBatch px[4], py[4];
-            for (int c = 0; c < 4; ++c) px[c] = cx[c] + u * wx[c], py[c] = cy[c] + v * wy[c];
+            for (int c = 0; c < 4; ++c) px[c] = cx[c] + u * w[c], py[c] = cy[c] + v * w[c];
             unsigned in = laneMask(
                 insideQuad(px, py, FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly)));
             for (size_t l = 0; l < n; ++l) {
@@ -402,6 +406,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                         if (inside(box, s)) gather(s);
                     }
             }
+        }
+        if (todo.size() <= 1) {
+            if (!todo.empty()) test(todo[0]);
+            return;
         }
         counters_.sampleTests += todo.size();
         const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
