@@ -261,9 +261,9 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 Vec3 corners[4];
                 for (int c = 0; c < 4; ++c) {
                     corners[c] = P[idx[c]];
-                    float w = settings_.invFocalDistance - 1 / corners[c].z;
-                    corners[c].x += S.lensU[s] * settings_.lensScaleX * w;
-                    corners[c].y += S.lensV[s] * settings_.lensScaleY * w;
+                    float wc = settings_.invFocalDistance - 1 / corners[c].z;
+                    corners[c].x += S.lensU[s] * settings_.lensScaleX * wc;
+                    corners[c].y += S.lensV[s] * settings_.lensScaleY * wc;
                 }
                 covered(s, corners);
             }
