@@ -134,6 +134,9 @@ if(BUILD_TESTING)
       ${CMAKE_CURRENT_SOURCE_DIR}/examples/hider_unit_test)
   set_tests_properties("cli:the installed hider package builds and passes the standalone example"
     PROPERTIES TIMEOUT 300)
+  # tools/bench end to end (two builds, a history line, the README table), without callgrind.
+  add_test(NAME "cli:tools/bench measures a scene, appends its history and writes the table"
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench.sh $<TARGET_FILE:penumbra>)
   # A test case whose name catch_discover_tests splits would pass without running: fail instead.
   add_test(NAME "cli:every ctest entry runs a test case"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_ctest_entries.sh
