@@ -30,25 +30,17 @@ class LookupCounter {
   public:
     using Clock = std::chrono::steady_clock;
     void add(uint64_t lookups, Clock::time_point a, Clock::time_point b) const {
-        Counts &c = counts_.local();
-        c.lookups += lookups;
+        TimedCount &c = counts_.local();
+        c.count += lookups;
         c.time.add(a, b);
     }
     LightCounters value() const {
-        Counts c = counts_.sum();
-        return {c.lookups, c.time.seconds()};
+        TimedCount c = counts_.sum();
+        return {c.count, c.time.seconds()};
     }
 
   private:
-    struct Counts {
-        uint64_t lookups = 0;
-        StageNanos time;
-        Counts &operator+=(const Counts &o) {
-            lookups += o.lookups, time += o.time;
-            return *this;
-        }
-    };
-    PerThread<Counts> counts_;
+    PerThread<TimedCount> counts_;
 };
 
 // The light samples of a batch, count per point: sample k of point i arrives along

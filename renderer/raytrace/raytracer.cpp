@@ -250,8 +250,8 @@ class CameraRays : public VisibilityMethod {
     }
 
     void addStats(FrameStats &stats) const override {
-        Counts c = counts_.sum();
-        stats.rays[int(RayKind::Camera)] += c.rays;
+        TimedCount c = counts_.sum();
+        stats.rays[int(RayKind::Camera)] += c.count;
         stats.hide += c.time.seconds();
     }
 
@@ -318,22 +318,14 @@ class CameraRays : public VisibilityMethod {
                     results.depth[traced[t]] = z1;
             }
         }
-        Counts &c = counts_.local();
-        c.rays += traced.size();
+        TimedCount &c = counts_.local();
+        c.count += traced.size();
         c.time.add(t0, Clock::now());
     }
 
     const RayTracer &tracer_;
     const FrameContext &frame_;
-    struct Counts {  // camera rays and time tracing them, per thread
-        uint64_t rays = 0;
-        StageNanos time;
-        Counts &operator+=(const Counts &o) {
-            rays += o.rays, time += o.time;
-            return *this;
-        }
-    };
-    PerThread<Counts> counts_;
+    PerThread<TimedCount> counts_;  // camera rays and the time tracing them
 };
 
 }  // namespace

@@ -190,16 +190,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         bw = std::max(bw, 32), bh = std::max(bh, 32);
     }
     int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
-    // Samples taken and time filtering, per thread.
-    struct Counts {
-        uint64_t samples = 0;
-        StageNanos filter;
-        Counts &operator+=(const Counts &o) {
-            samples += o.samples, filter += o.filter;
-            return *this;
-        }
-    };
-    PerThread<Counts> counts;
+    PerThread<TimedCount> filtered;  // samples taken and the time filtering them
     MemoryGauge sampleMemory;
     // Adaptive sampling's account: pixels by batches taken, squared estimated errors.
     const ChannelLayout::Aov *countAov = frame.layout.find("samplecount"),
@@ -257,9 +248,9 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                         if (countAov) frame.film.setAov(px, py, countAov->offset, float(count));
                         if (varianceAov) frame.film.setAov(px, py, varianceAov->offset, variance);
                     }
-                Counts &c = counts.local();
-                c.filter.add(t0, Clock::now());
-                c.samples += taken;
+                TimedCount &c = filtered.local();
+                c.time.add(t0, Clock::now());
+                c.count += taken;
                 sampleMemory.remove(sampleBytes);
                 if (adaptive.enabled()) {
                     std::lock_guard lock(statsMutex);
@@ -317,10 +308,10 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     }
     auto end = Clock::now();
     stats.output = seconds(t0, end);
-    Counts counted = counts.sum();
-    stats.filter = counted.filter.seconds();
+    TimedCount counted = filtered.sum();
+    stats.filter = counted.time.seconds();
     stats.total = seconds(start, end);
-    stats.samples = counted.samples;
+    stats.samples = counted.count;
     if (adaptive.enabled()) {
         stats.adaptive.targetVariance = adaptive.variance;
         stats.adaptive.samplesPerBatch = frame.sampling.perPixel();

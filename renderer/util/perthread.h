@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 
 #include <tbb/enumerable_thread_specific.h>
 
@@ -38,6 +39,16 @@ struct StageNanos {
         nanos += std::chrono::duration_cast<std::chrono::nanoseconds>(b - a).count();
     }
     double seconds() const { return double(nanos) * 1e-9; }
+};
+
+// Things done (lookups, rays, samples) and the time they took.
+struct TimedCount {
+    uint64_t count = 0;
+    StageNanos time;
+    TimedCount &operator+=(const TimedCount &o) {
+        count += o.count, time += o.time;
+        return *this;
+    }
 };
 
 }  // namespace penumbra
