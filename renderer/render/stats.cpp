@@ -7,19 +7,20 @@
 
 namespace penumbra {
 
-uint64_t peakResidentBytes() {
+namespace {
+
+// A field of /proc/self/status given in kB ("VmHWM:", "VmRSS:"), in bytes; 0 when absent.
+uint64_t statusBytes(const std::string &field) {
     std::ifstream in("/proc/self/status");
     for (std::string line; std::getline(in, line);)
-        if (line.rfind("VmHWM:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
+        if (line.rfind(field, 0) == 0) return std::stoull(line.substr(field.size())) * 1024;
     return 0;
 }
 
-uint64_t residentBytes() {
-    std::ifstream in("/proc/self/status");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("VmRSS:", 0) == 0) return std::stoull(line.substr(6)) * 1024;
-    return 0;
-}
+}  // namespace
+
+uint64_t peakResidentBytes() { return statusBytes("VmHWM:"); }
+uint64_t residentBytes() { return statusBytes("VmRSS:"); }
 
 namespace {
 
