@@ -26,9 +26,13 @@ if(PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
-# OpenImageIO's CMake config names /usr/include/opencv4 on Debian 12: use pkg-config.
+# OpenImageIO's CMake config names /usr/include/opencv4 on Debian 12: use pkg-config. Only the
+# image library plugin (and the tests) link it.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(glm REQUIRED)
@@ -62,16 +66,29 @@ file(GLOB PENUMBRA_SOURCES CONFIGURE_DEPENDS
   renderer/util/*.cpp renderer/rib/*.cpp renderer/scene/*.cpp renderer/geometry/*.cpp
   renderer/dicing/*.cpp renderer/compare/*.cpp renderer/film/*.cpp renderer/shade/*.cpp
   renderer/reyes/*.cpp renderer/raytrace/*.cpp renderer/render/*.cpp renderer/accuracy/*.cpp
-  shading/*.cpp)
+  renderer/image/*.cpp shading/*.cpp)
 add_library(penumbra_core STATIC ${PENUMBRA_SOURCES})
 target_include_directories(penumbra_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/penumbra>
   ${OSD_INCLUDE_DIR})
 target_compile_definitions(penumbra_core PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
-target_link_libraries(penumbra_core PUBLIC penumbra_hider PkgConfig::OIIO TBB::tbb ZLIB::ZLIB
-  glm::glm embree ${OSD_CPU_LIBRARY})
+target_link_libraries(penumbra_core PUBLIC penumbra_hider TBB::tbb ZLIB::ZLIB glm::glm embree
+  ${OSD_CPU_LIBRARY} OpenEXR::OpenEXR PNG::PNG ${CMAKE_DL_LIBS})
 set_target_properties(penumbra_core PROPERTIES EXPORT_NAME renderer)
 add_library(Penumbra::renderer ALIAS penumbra_core)
+
+# The image library plugin: OpenImageIO behind renderer/image/imagelibrary.h, loaded on first
+# use (beside the program, or installed in lib/penumbra), so that a frame that needs no texture
+# and writes OpenEXR or PNG starts without OIIO's 260 shared libraries.
+add_library(penumbra_oiio MODULE renderer/image/plugin/oiio.cpp)
+target_include_directories(penumbra_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(penumbra_oiio PRIVATE PkgConfig::OIIO)
+set_target_properties(penumbra_oiio PROPERTIES PREFIX "" CXX_VISIBILITY_PRESET hidden)
+target_compile_definitions(penumbra_core PRIVATE
+  PENUMBRA_IMAGE_PLUGIN_FILE="penumbra_oiio.so"
+  PENUMBRA_IMAGE_PLUGIN_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/penumbra/penumbra_oiio.so"
+  PENUMBRA_IMAGE_PLUGIN_BUILT="$<TARGET_FILE:penumbra_oiio>")
+add_dependencies(penumbra_core penumbra_oiio)
 
 # The RI state machine: RIB requests in, typed frame descriptions (Scene) out. Its own target,
 # so the renderer cannot reach back into it.
@@ -96,9 +113,9 @@ add_dependencies(penumbra penumbra_gitversion)
 
 # cmake --install: the command, both libraries, their headers and a CMake package
 # (find_package(Penumbra CONFIG) gives Penumbra::hider and Penumbra::renderer).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS penumbra_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra)
 install(FILES tools/accuracy_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra)
 install(TARGETS penumbra_hider penumbra_core penumbra_ri EXPORT PenumbraTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -119,7 +136,7 @@ if(BUILD_TESTING)
   find_package(Catch2 REQUIRED)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cpp)
   add_executable(penumbra_tests tests/main.cpp ${TEST_SOURCES})
-  target_link_libraries(penumbra_tests PRIVATE penumbra_ri Catch2::Catch2)
+  target_link_libraries(penumbra_tests PRIVATE penumbra_ri PkgConfig::OIIO Catch2::Catch2)
   target_include_directories(penumbra_tests PRIVATE ${XSIMD_INCLUDE_DIR})
   target_compile_definitions(penumbra_tests PRIVATE
     PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -1,12 +1,10 @@
 #include "shading/envmap.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <filesystem>
-#include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
+
+#include "renderer/image/imagefile.h"
 
 namespace penumbra {
 
@@ -37,15 +35,15 @@ Vec3 latlongDirection(float s, float t) {
 
 namespace {
 
-bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
-                      const std::string &out, float fov, Diagnostics &diagnostics,
-                      const SourceLocation &where, DistanceMap *distance);
+bool latlongFromFaces(const Image images[6], int size, int channels, const std::string &out,
+                      float fov, Diagnostics &diagnostics, const SourceLocation &where,
+                      DistanceMap *distance);
 
 }  // namespace
 
 bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out, float fov,
                              Diagnostics &diagnostics, const SourceLocation &where) {
-    OIIO::ImageBuf images[6];
+    Image images[6];
     int size = 0, channels = 3;
     for (int k = 0; k < 6; ++k) {
         std::error_code ec;
@@ -54,13 +52,17 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
                 where, "MakeCubeFaceEnvironment: \"" + faces[k] + "\" is not a regular file");
             return false;
         }
-        images[k] = OIIO::ImageBuf(faces[k]);
-        if (!images[k].read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-            diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot read \"" + faces[k] + "\"");
+        // Colour multiplied by alpha, as an image in memory is.
+        ReadOptions associated;
+        associated.unassociated = false;
+        std::string error = readImageFile(faces[k], images[k], associated);
+        if (!error.empty() || images[k].channelCount() < 1) {
+            diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot read \"" + faces[k] +
+                                           "\": " + (error.empty() ? "no channels" : error));
             return false;
         }
-        size = std::max(size, images[k].spec().width);
-        channels = std::min(std::max(channels, images[k].nchannels()), 4);
+        size = std::max(size, images[k].width);
+        channels = std::min(std::max(channels, images[k].channelCount()), 4);
     }
     return latlongFromFaces(images, size, channels, out, fov, diagnostics, where, nullptr);
 }
@@ -68,11 +70,12 @@ bool makeCubeFaceEnvironment(const std::string faces[6], const std::string &out,
 bool makeCubeFaceEnvironment(const std::vector<std::vector<float>> &faces, int size, int channels,
                              const std::string &out, float fov, Diagnostics &diagnostics,
                              const SourceLocation &where, DistanceMap *distance) {
-    OIIO::ImageBuf images[6];
+    Image images[6];
     for (int k = 0; k < 6; ++k) {
-        images[k] = OIIO::ImageBuf(OIIO::ImageSpec(size, size, channels, OIIO::TypeDesc::FLOAT));
-        images[k].set_pixels(OIIO::ROI(0, size, 0, size, 0, 1, 0, channels), OIIO::TypeDesc::FLOAT,
-                             faces[k].data());
+        images[k].width = images[k].height = size;
+        images[k].channels.assign(size_t(channels), "");
+        images[k].types.assign(size_t(channels), PixelType::Float);
+        images[k].pixels = faces[k];
     }
     return latlongFromFaces(images, size, channels, out, fov, diagnostics, where, distance);
 }
@@ -88,14 +91,26 @@ float DistanceMap::at(const Vec3 &d) const {
 
 namespace {
 
-bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
-                      const std::string &out, float fov, Diagnostics &diagnostics,
-                      const SourceLocation &where, DistanceMap *distance) {
+bool latlongFromFaces(const Image images[6], int size, int channels, const std::string &out,
+                      float fov, Diagnostics &diagnostics, const SourceLocation &where,
+                      DistanceMap *distance) {
     float tanHalf = std::tan(radians(fov) * 0.5f);
     Mat4 cam[6];
     for (int k = 0; k < 6; ++k) cam[k] = cubeFaceCameraFromWorld(k);
     int W = 4 * size, H = 2 * size;
-    OIIO::ImageBuf latlong(OIIO::ImageSpec(W, H, channels, OIIO::TypeDesc::FLOAT));
+    // The fourth channel of a reflection map leaves the image for the distance map.
+    int kept = distance ? 3 : channels;
+    Image latlong;
+    latlong.width = W, latlong.height = H;
+    latlong.channels = {"R", "G", "B", "A"};
+    latlong.channels.resize(size_t(kept));
+    if (kept == 1) latlong.channels = {"Y"};
+    latlong.types.assign(size_t(kept), PixelType::Float);
+    latlong.pixels.resize(size_t(W) * H * kept);
+    if (distance) {
+        distance->width = W, distance->height = H;
+        distance->distance.resize(size_t(W) * H);
+    }
     std::vector<float> pixel;
     for (int y = 0; y < H; ++y)
         for (int x = 0; x < W; ++x) {
@@ -108,43 +123,33 @@ bool latlongFromFaces(const OIIO::ImageBuf images[6], int size, int channels,
                 Vec3 c = transformVector(cam[k], d);
                 if (c.z > bestZ) bestZ = c.z, best = k, dc = c;
             }
-            const OIIO::ImageBuf &face = images[best];
-            const OIIO::ImageSpec &fs = face.spec();
-            float sx = (dc.x / dc.z / tanHalf + 1) * 0.5f * fs.width;
-            float sy = (1 - dc.y / dc.z / tanHalf) * 0.5f * fs.height;
-            // interppixel writes every channel of the face, however many it has.
-            pixel.assign(std::max(face.nchannels(), channels), 0.0f);
-            face.interppixel(sx, sy, pixel.data(), OIIO::ImageBuf::WrapClamp);
-            latlong.setpixel(x, y, pixel.data(), channels);
+            const Image &face = images[best];
+            float sx = (dc.x / dc.z / tanHalf + 1) * 0.5f * face.width;
+            float sy = (1 - dc.y / dc.z / tanHalf) * 0.5f * face.height;
+            pixel.assign(size_t(std::max(face.channelCount(), channels)), 0.0f);
+            interpolateClamped(face, sx, sy, pixel.data());
+            size_t at = size_t(y) * W + x;
+            for (int c = 0; c < kept; ++c) latlong.pixels[at * kept + c] = pixel[size_t(c)];
+            if (distance) distance->distance[at] = pixel[3];
         }
-    if (distance) {
-        // The fourth channel leaves the image for the distance map.
-        distance->width = W, distance->height = H;
-        distance->distance.resize(size_t(W) * H);
-        for (int y = 0; y < H; ++y)
-            for (int x = 0; x < W; ++x) {
-                float px[4];
-                latlong.getpixel(x, y, px, 4);
-                distance->distance[size_t(y) * W + x] = px[3];
-            }
-        latlong = OIIO::ImageBufAlgo::channels(latlong, 3, {0, 1, 2});
-    }
     std::string tmp = out + ".latlong.tif";
-    if (!latlong.write(tmp)) {
-        diagnostics.warning(where, "MakeCubeFaceEnvironment: cannot write \"" + tmp + "\"");
+    if (std::string error = writeImageFile(tmp, "tiff", latlong); !error.empty()) {
+        diagnostics.warning(where,
+                            "MakeCubeFaceEnvironment: cannot write \"" + tmp + "\": " + error);
         return false;
     }
-    OIIO::ImageSpec config;
-    config.attribute("maketx:fileformatname", "tiff");
-    std::stringstream log;
-    bool ok =
-        OIIO::ImageBufAlgo::make_texture(OIIO::ImageBufAlgo::MakeTxEnvLatl, tmp, out, config, &log);
+    std::string error;
+    try {
+        error = imageLibrary().makeTexture(TextureKind::LatLong, tmp, out, "");
+    } catch (const ImageLibraryError &e) {
+        error = e.what();
+    }
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
-    if (!ok)
-        diagnostics.warning(
-            where, "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + OIIO::geterror());
-    return ok;
+    if (!error.empty())
+        diagnostics.warning(where,
+                            "MakeCubeFaceEnvironment: cannot make \"" + out + "\": " + error);
+    return error.empty();
 }
 
 }  // namespace

@@ -1,47 +1,36 @@
 #include "shading/shadowmap.h"
 
-#include <OpenImageIO/imageio.h>
-
 #include <cstring>
 #include <limits>
 
+#include "renderer/image/imagefile.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
 
 std::shared_ptr<ShadowMap> ShadowMap::load(const std::string &path, std::string *error) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        *error = OIIO::geterror();
-        return nullptr;
-    }
-    const OIIO::ImageSpec &spec = in->spec();
-    const OIIO::ParamValue *wc = spec.find_attribute("worldtocamera", OIIO::TypeMatrix);
-    const OIIO::ParamValue *ws = spec.find_attribute("worldtoscreen", OIIO::TypeMatrix);
+    Image image;
+    *error = readImageFile(path, image);
+    if (!error->empty()) return nullptr;
+    const std::vector<float> *wc = image.attributes.findFloats("worldtocamera", 16);
+    const std::vector<float> *ws = image.attributes.findFloats("worldtoscreen", 16);
     if (!wc || !ws) {
         *error = "it has no worldtocamera and worldtoscreen matrices";
         return nullptr;
     }
     // Rendered colour images carry the camera too: a map is one channel of float depth.
-    if (spec.nchannels != 1 || spec.format != OIIO::TypeDesc::FLOAT) {
+    if (image.channelCount() != 1 || image.types[0] != PixelType::Float) {
         *error = "it is not one channel of float depth";
         return nullptr;
     }
     // Stored as RenderMan's row-vector matrices: glm's column-major storage, element for element.
-    auto toMat = [](const OIIO::ParamValue *p) {
-        const float *v = static_cast<const float *>(p->data());
+    auto toMat = [](const std::vector<float> &v) {
         Mat4 m;
-        for (int i = 0; i < 16; ++i) (&m[0][0])[i] = v[i];
+        for (int i = 0; i < 16; ++i) (&m[0][0])[i] = v[size_t(i)];
         return m;
     };
-    std::vector<float> depth(size_t(spec.width) * spec.height);
-    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, depth.data())) {
-        *error = in->geterror();
-        return nullptr;
-    }
-    error->clear();
-    return std::make_shared<ShadowMap>(spec.width, spec.height, std::move(depth), toMat(wc),
-                                       toMat(ws));
+    return std::make_shared<ShadowMap>(image.width, image.height, std::move(image.pixels),
+                                       toMat(*wc), toMat(*ws));
 }
 
 ShadowMap::ShadowMap(int w, int h, std::vector<float> depth, const Mat4 &cameraFromWorld,

@@ -2,9 +2,6 @@
 
 #include <filesystem>
 
-#include <OpenImageIO/Imath.h>
-#include <OpenImageIO/texture.h>
-
 namespace penumbra {
 
 namespace {
@@ -20,31 +17,23 @@ std::string quoted(const std::string &s) {
 }  // namespace
 
 TextureService::TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath,
-                               const std::map<std::string, MadeEnvironment> &made)
-    : diagnostics_(diagnostics), searchPath_(std::move(searchPath)), made_(made) {
+                               const std::map<std::string, MadeEnvironment> &made, double cacheMB)
+    : diagnostics_(diagnostics),
+      searchPath_(std::move(searchPath)),
+      cacheMB_(cacheMB),
+      made_(made) {
     for (const auto &[name, m] : made_) entries_[name].path = m.file;
-    // OIIO's shared system: destroying a private one is a sized-delete mismatch inside OIIO
-    // 2.4 (fuzz finding 02). Its cache lasts the frame, over every pass (startFrame).
-    system_ = OIIO::TextureSystem::create(true);
-    system_->attribute("automip", 1);
 }
 
 void TextureService::startFrame(double cacheMB) {
-    OIIO::TextureSystem *system = OIIO::TextureSystem::create(true);
-    system->invalidate_all(true);
-    system->attribute("max_memory_MB", float(cacheMB));
-    OIIO::TextureSystem::destroy(system);
+    // Not loaded: nothing is cached yet, and the first lookup sets the limit.
+    if (ImageLibrary *library = loadedImageLibrary()) library->textures().reset(cacheMB);
 }
 
 uint64_t TextureService::cacheBytes() {
-    OIIO::TextureSystem *system = OIIO::TextureSystem::create(true);
-    long long used = 0;
-    if (!system->getattribute("stat:cache_memory_used", OIIO::TypeDesc::INT64, &used)) used = 0;
-    OIIO::TextureSystem::destroy(system);
-    return uint64_t(std::max(0ll, used));
+    ImageLibrary *library = loadedImageLibrary();
+    return library ? library->textures().bytes() : 0;
 }
-
-TextureService::~TextureService() { OIIO::TextureSystem::destroy(system_); }
 
 const TextureService::Entry &TextureService::entry(const std::string &name) const {
     namespace fs = std::filesystem;
@@ -69,9 +58,20 @@ const TextureService::Entry &TextureService::entry(const std::string &name) cons
         for (size_t i = 0; e.path.empty() && i < searchPath_.size(); ++i)
             consider(fs::path(searchPath_[i]) / name);
     }
-    if (!e.path.empty())
-        e.handle.store(system_->get_texture_handle(OIIO::ustring(e.path)),
-                       std::memory_order_release);
+    if (!e.path.empty()) {
+        TextureCache *cache = cache_.load(std::memory_order_relaxed);
+        if (!cache) {
+            try {
+                cache = &imageLibrary().textures();
+            } catch (const ImageLibraryError &error) {
+                diagnostics_.warningOnce("imagelibrary", error.what());
+                return e;  // no handle: each lookup reports the map missing
+            }
+            cache->limit(cacheMB_);
+            cache_.store(cache, std::memory_order_release);
+        }
+        e.handle.store(cache->handle(e.path), std::memory_order_release);
+    }
     return e;
 }
 
@@ -104,41 +104,38 @@ std::shared_ptr<const ShadowMap> TextureService::shadowMap(const std::string &na
 bool TextureService::texture(const std::string &name, float s, float t, float dsdx, float dtdx,
                              float dsdy, float dtdy, int nchannels, float *out) const {
     const Entry &e = entry(name);
-    if (e.path.empty()) {
+    void *handle = e.handle.load(std::memory_order_acquire);
+    if (!handle) {
         diagnostics_.warningOnce("texture:" + name, "cannot find texture \"" + name + "\"");
         return false;
     }
-    OIIO::TextureOpt opt;
-    opt.swrap = opt.twrap = OIIO::TextureOpt::WrapPeriodic;
-    bool ok =
-        system_->texture(e.handle.load(std::memory_order_acquire), system_->get_perthread_info(),
-                         opt, s, t, dsdx, dtdx, dsdy, dtdy, nchannels, out);
-    if (!ok) {
-        std::string err = system_->geterror();
+    std::string err;
+    bool ok = cache_.load(std::memory_order_acquire)
+                  ->texture(handle, s, t, dsdx, dtdx, dsdy, dtdy, nchannels, out, &err);
+    if (!ok)
         diagnostics_.warningOnce("texture:" + name, "cannot read texture \"" + name + "\": " + err);
-    }
     return ok;
 }
 
 bool TextureService::environment(const std::string &name, const Vec3 &R, const Vec3 &dRdx,
                                  const Vec3 &dRdy, int nchannels, float *out) const {
     const Entry &e = entry(name);
-    if (e.path.empty()) {
+    void *handle = e.handle.load(std::memory_order_acquire);
+    if (!handle) {
         // A map the renderer has yet to make (another reflector's, seen from these faces).
-        if (made_.count(name)) return false;
+        if (e.path.empty() && made_.count(name)) return false;
         diagnostics_.warningOnce("env:" + name, "cannot find environment map \"" + name + "\"");
         return false;
     }
-    OIIO::TextureOpt opt;
     // World directions as they are: maps follow OIIO's lat-long convention, y up.
-    Imath::V3f r(R.x, R.y, R.z), rx(dRdx.x, dRdx.y, dRdx.z), ry(dRdy.x, dRdy.y, dRdy.z);
-    bool ok = system_->environment(e.handle.load(std::memory_order_acquire),
-                                   system_->get_perthread_info(), opt, r, rx, ry, nchannels, out);
-    if (!ok) {
-        std::string err = system_->geterror();
+    float r[3] = {R.x, R.y, R.z}, rx[3] = {dRdx.x, dRdx.y, dRdx.z},
+          ry[3] = {dRdy.x, dRdy.y, dRdy.z};
+    std::string err;
+    bool ok = cache_.load(std::memory_order_acquire)
+                  ->environment(handle, r, rx, ry, nchannels, out, &err);
+    if (!ok)
         diagnostics_.warningOnce("env:" + name,
                                  "cannot read environment map \"" + name + "\": " + err);
-    }
     return ok;
 }
 

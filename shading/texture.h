@@ -1,4 +1,5 @@
-// The texture service: filtered texture and environment lookups through OIIO's TextureSystem.
+// The texture service: filtered texture and environment lookups through OIIO's TextureSystem,
+// behind the image library plugin (loaded on the first lookup that finds a file).
 #pragma once
 
 #include <atomic>
@@ -11,11 +12,10 @@
 #include "shading/envmap.h"
 #include "shading/shadowmap.h"
 
+#include "renderer/image/imagelibrary.h"
 #include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
 
-#include <OpenImageIO/Imath.h>
-#include <OpenImageIO/texture.h>
 #include <tbb/concurrent_unordered_map.h>
 
 namespace penumbra {
@@ -25,14 +25,14 @@ class TextureService {
     // `made` binds names to files the renderer made (reflection maps), ahead of the search; an
     // entry without a file is a map still to be made: it reads as black, without a warning.
     TextureService(Diagnostics &diagnostics, std::vector<std::string> searchPath = {},
-                   const std::map<std::string, MadeEnvironment> &made = {});
-    ~TextureService();
+                   const std::map<std::string, MadeEnvironment> &made = {}, double cacheMB = 256);
     TextureService(const TextureService &) = delete;
     // Every view of a run shares OIIO's one TextureSystem and its cache; files may change
     // between frames (MakeTexture, a rewritten map), so each frame starts by calling this. The
-    // cache then holds at most `cacheMB` of texture tiles (Option "limits" "texturememory").
+    // cache then holds at most `cacheMB` of texture tiles (Option "limits" "texturememory"),
+    // as it does when a lookup loads it later.
     static void startFrame(double cacheMB);
-    // What OIIO's texture cache holds now, in bytes.
+    // What OIIO's texture cache holds now, in bytes (0 when no lookup has loaded it).
     static uint64_t cacheBytes();
     TextureService &operator=(const TextureService &) = delete;
 
@@ -54,14 +54,15 @@ class TextureService {
     // A name as lookups use it: the file it resolved to and OIIO's handle for that file.
     struct Entry {
         std::string path;  // written before `handle` is published, read after it is seen
-        std::atomic<OIIO::TextureSystem::TextureHandle *> handle{nullptr};
+        std::atomic<void *> handle{nullptr};
     };
     // Resolved once per name; later lookups read the entry without a lock or a new ustring.
     const Entry &entry(const std::string &name) const;
 
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;
-    OIIO::TextureSystem *system_;
+    double cacheMB_;
+    mutable std::atomic<TextureCache *> cache_{nullptr};  // the plugin's, once a file is found
     mutable std::mutex resolveMutex_, shadowMutex_;
     mutable tbb::concurrent_unordered_map<std::string, Entry> entries_;
     mutable std::map<std::string, std::shared_ptr<const ShadowMap>> shadowMaps_;

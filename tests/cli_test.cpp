@@ -28,11 +28,12 @@ fs::path scratch() {
     return d;
 }
 
-Run run(const std::string &args, const std::string &rib = "") {
+// `env`: NAME=value words set for the command alone.
+Run run(const std::string &args, const std::string &rib = "", const std::string &env = "") {
     fs::path dir = scratch();
     if (!rib.empty()) std::ofstream(dir / "in.rib") << rib;
-    std::string cmd =
-        "cd " + dir.string() + " && " + PENUMBRA_BINARY + " " + args + " 2> err.txt > out.txt";
+    std::string cmd = "cd " + dir.string() + " && env " + env + " " + PENUMBRA_BINARY + " " + args +
+                      " 2> err.txt > out.txt";
     int status = std::system(cmd.c_str());
     auto read = [&](const char *name) {
         std::ifstream f(dir / name);
@@ -65,6 +66,52 @@ TEST_CASE("a good file renders with exit 0 and writes its display") {
     size_t at = json.find("\"at_start\": ");
     REQUIRE(at != std::string::npos);
     CHECK(std::stoull(json.substr(at + 12)) > (1u << 20));
+}
+
+TEST_CASE("the image library plugin loads only for what needs it, and its absence is reported") {
+    const std::string missing = "PENUMBRA_IMAGE_PLUGIN=/nonexistent/penumbra_oiio.so";
+    auto scene = [](const std::string &display, const std::string &surface) {
+        return "Format 32 24 1\n" + display +
+               "\nProjection \"perspective\"\nTranslate 0 0 3\nWorldBegin\n" + surface +
+               "\nSphere 1 -1 1 360\nWorldEnd\n";
+    };
+    // OpenEXR and PNG are written without it, and the program starts without its libraries.
+    for (const char *file : {"plain.exr", "plain.png"}) {
+        INFO(file);
+        fs::remove(scratch() / file);
+        Run r = run("--stats stats.json in.rib",
+                    scene(std::string("Display \"") + file + "\" \"file\" \"rgba\"", ""), missing);
+        CHECK(r.status == 0);
+        CHECK(r.err.find("image library") == std::string::npos);
+        CHECK(fs::exists(scratch() / file));
+        std::ifstream s(scratch() / "stats.json");
+        std::string json((std::istreambuf_iterator<char>(s)), {});
+        size_t at = json.find("\"at_start\": ");
+        REQUIRE(at != std::string::npos);
+        CHECK(std::stoull(json.substr(at + 12)) < (40u << 20));  // OIIO's alone are 125 MB
+    }
+    // A TIFF needs it: a FILE:LINE error at the Display, and no file.
+    fs::remove(scratch() / "plain.tif");
+    Run tif = run("in.rib", scene("Display \"plain.tif\" \"tiff\" \"rgba\"", ""), missing);
+    CHECK(tif.status == 1);
+    CHECK(tif.err.find("in.rib:2: error: cannot write display \"plain.tif\": cannot load the "
+                       "image library plugin") != std::string::npos);
+    CHECK(tif.err.find("/nonexistent/penumbra_oiio.so: no such file") != std::string::npos);
+    CHECK(!fs::exists(scratch() / "plain.tif"));
+    CHECK(!fs::exists(scratch() / "plain.tif.penumbra-tmp"));
+    // A texture needs it: a warning, and the map reads as missing.
+    std::string tex = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/textures/checker.tif";
+    Run texture = run("in.rib",
+                      scene("Display \"tex.exr\" \"openexr\" \"rgba\"",
+                            "Surface \"paintedplastic\" \"texturename\" \"" + tex + "\""),
+                      missing);
+    CHECK(texture.status == 0);
+    CHECK(texture.err.find("warning: cannot load the image library plugin") != std::string::npos);
+    // Found beside the program, as built, the same scene reads its texture.
+    Run found = run("in.rib", scene("Display \"tex.exr\" \"openexr\" \"rgba\"",
+                                    "Surface \"paintedplastic\" \"texturename\" \"" + tex + "\""));
+    CHECK(found.status == 0);
+    CHECK(found.err.find("warning") == std::string::npos);
 }
 
 TEST_CASE(

@@ -1,13 +1,11 @@
 #include "renderer/compare/metrics.h"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "renderer/compare/flip.h"
+#include "renderer/image/imagefile.h"
 
 namespace penumbra {
 
@@ -22,31 +20,26 @@ bool readCompareImage(const std::string &path, CompareImage *image, std::string 
         return false;
     }
     // The values the file stores: no association with alpha, no colour conversion.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    OIIO::ImageBuf buf(path, 0, 0, nullptr, &config);
-    if (!buf.read(0, 0, true, OIIO::TypeDesc::FLOAT)) {
-        std::string e = buf.geterror();
-        *error = e.empty() ? "cannot read it as an image" : e;
+    Image file;
+    if (std::string e = readImageFile(path, file); !e.empty()) {
+        *error = e;
         return false;
     }
-    const OIIO::ImageSpec &spec = buf.spec();
+    int nch = file.channelCount();
     image->path = path;
-    image->width = spec.width;
-    image->height = spec.height;
-    image->channels = spec.nchannels;
-    image->eightBit = buf.nativespec().format == OIIO::TypeDesc::UINT8;
-    if (spec.nchannels < 1 || spec.width < 1 || spec.height < 1) {
+    image->width = file.width;
+    image->height = file.height;
+    image->channels = nch;
+    image->eightBit = !file.types.empty() && file.types[0] == PixelType::UInt8;
+    if (nch < 1 || file.width < 1 || file.height < 1) {
         *error = "has no pixels";
         return false;
     }
-    size_t n = size_t(spec.width) * spec.height;
-    std::vector<float> all(n * spec.nchannels);
-    buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, all.data());
+    size_t n = size_t(file.width) * file.height;
     image->rgb.resize(3 * n);
     for (size_t i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c)
-            image->rgb[3 * i + c] = all[i * spec.nchannels + (spec.nchannels >= 3 ? c : 0)];
+            image->rgb[3 * i + c] = file.pixels[i * nch + (nch >= 3 ? c : 0)];
     return true;
 }
 
@@ -130,14 +123,18 @@ CompareMetrics compareImages(const CompareImage &test, const CompareImage &refer
 
 bool writeErrorImage(const std::string &path, const CompareMetrics &m, int width, int height,
                      std::string *error) {
-    OIIO::ImageBuf map(OIIO::ImageSpec(width, height, 1, OIIO::TypeDesc::FLOAT));
-    map.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, m.flipMap.data());
-    OIIO::ImageBuf coloured = OIIO::ImageBufAlgo::color_map(map, 0, "magma");
-    if (coloured.has_error() || !coloured.write(path)) {
-        *error = coloured.geterror();
-        if (error->empty()) *error = "cannot write it";
-        return false;
+    Image map, coloured;
+    map.width = width, map.height = height;
+    map.channels = {"Y"};
+    map.types = {PixelType::Float};
+    map.pixels = m.flipMap;
+    try {
+        *error = imageLibrary().colorMap(map, "magma", coloured);
+    } catch (const ImageLibraryError &e) {
+        *error = e.what();
     }
+    if (error->empty()) *error = writeImageFile(path, "", coloured);
+    if (!error->empty()) return false;
     return true;
 }
 

@@ -2,9 +2,6 @@
 
 #include <unistd.h>
 
-#include <OpenImageIO/deepdata.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +9,7 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <sstream>
 
+#include "renderer/image/imagefile.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
@@ -72,7 +70,7 @@ struct OutChannel {
     std::string name;
     bool exposed = false;
     Quantize quantize;
-    OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
+    PixelType type = PixelType::Float;
 };
 
 // Quantization of display d: its own, else the option for its kind; EXR and depth stay float.
@@ -106,9 +104,9 @@ bool channelsOf(const DisplaySpec &d, const Film &film, const Options &options,
     std::vector<std::string> wanted =
         depthFile ? std::vector<std::string>{"z"} : displayChannels(d.mode);
     Quantize q = quantizeFor(d, wanted, format, film, options);
-    OIIO::TypeDesc type = q.isFloat()    ? (d.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT)
-                          : q.max <= 255 ? OIIO::TypeDesc::UINT8
-                                         : OIIO::TypeDesc::UINT16;
+    PixelType type = q.isFloat()    ? (d.half ? PixelType::Half : PixelType::Float)
+                     : q.max <= 255 ? PixelType::UInt8
+                                    : PixelType::UInt16;
     std::string declared =
         d.mode.rfind(' ') == std::string::npos ? "" : d.mode.substr(0, d.mode.rfind(' '));
     for (const std::string &c : wanted) {
@@ -146,33 +144,16 @@ bool channelsOf(const DisplaySpec &d, const Film &film, const Options &options,
 }
 
 std::vector<float> rowMajor(const Mat4 &m) {
-    // OIIO wants row-vector matrices: RenderMan's convention, glm's storage order.
+    // Files hold row-vector matrices: RenderMan's convention, glm's storage order.
     std::vector<float> v(16);
     for (int i = 0; i < 16; ++i) v[size_t(i)] = float(glm::value_ptr(m)[i]);
     return v;
 }
 
-// Writes an image beside `name` and renames it there: no half-written image is ever left under
-// the final name. `write` writes the pixels into the open output.
-template <typename Write>
-void writeAtomically(const std::string &name, const std::string &format,
-                     const OIIO::ImageSpec &spec, const SourceLocation &where, Write &&write) {
-    std::string tmp = name + ".penumbra-tmp";
-    auto fail = [&](std::string why) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        if (why.empty()) why = "the write failed";
-        throw RibError(where, "cannot write display \"" + name + "\": " + why);
-    };
-    auto out = OIIO::ImageOutput::create(format);
-    if (!out) fail(OIIO::geterror());
-    if (!out->open(tmp, spec)) fail(out->geterror());
-    bool ok = write(*out);
-    ok = out->close() && ok;
-    if (!ok) fail(out->geterror());
-    std::error_code ec;
-    std::filesystem::rename(tmp, name, ec);
-    if (ec) fail(ec.message());
+void write(const std::string &name, const std::string &format, const Image &image,
+           const SourceLocation &where) {
+    std::string error = writeImageFile(name, format, image);
+    if (!error.empty()) throw RibError(where, "cannot write display \"" + name + "\": " + error);
 }
 
 // Writes one image of `channels` to `name` in `format`.
@@ -183,36 +164,28 @@ void writeImage(const std::string &name, const std::string &format, const std::s
     PixelRect rect{0, 0, film.width(), film.height()};
     if (format == "openexr" && !meta.crop.empty()) rect = meta.crop;
     int nch = int(channels.size()), w = rect.width(), h = rect.height();
-    OIIO::TypeDesc type = channels[0].type;
-    OIIO::ImageSpec spec(w, h, nch, type);
-    spec.x = rect.x0, spec.y = rect.y0;
-    spec.full_x = spec.full_y = 0;
-    spec.full_width = film.width(), spec.full_height = film.height();
-    bool mixed = false;
-    for (const OutChannel &c : channels) mixed = mixed || c.type != type;
-    for (int c = 0; c < nch; ++c) spec.channelnames[size_t(c)] = channels[size_t(c)].name;
-    if (mixed)
-        for (const OutChannel &c : channels) spec.channelformats.push_back(c.type);
-    spec.alpha_channel = spec.z_channel = -1;
-    for (int c = 0; c < nch; ++c) {
-        if (channels[size_t(c)].name == "A" && spec.alpha_channel < 0) spec.alpha_channel = c;
-        if (channels[size_t(c)].name == "Z" && spec.z_channel < 0) spec.z_channel = c;
+    Image image;
+    image.width = w, image.height = h;
+    image.x = rect.x0, image.y = rect.y0;
+    image.fullWidth = film.width(), image.fullHeight = film.height();
+    for (const OutChannel &c : channels) {
+        image.channels.push_back(c.name);
+        image.types.push_back(c.type);
     }
-    if (!compression.empty()) spec.attribute("compression", compression);
-    spec.attribute("Software", "Penumbra " PENUMBRA_VERSION);
+    ImageAttributes &attr = image.attributes;
+    if (!compression.empty()) attr.text["compression"] = compression;
+    attr.text["Software"] = "Penumbra " PENUMBRA_VERSION;
     // The camera, always (depth maps need it; compositors use it), and how the frame was made.
-    std::vector<float> wc = rowMajor(meta.cameraFromWorld), ws = rowMajor(meta.screenFromWorld);
-    spec.attribute("worldtocamera", OIIO::TypeMatrix, wc.data());
-    spec.attribute("worldtoscreen", OIIO::TypeMatrix, ws.data());
-    spec.attribute("penumbra:frame", meta.frame);
-    spec.attribute("penumbra:seed", std::to_string(meta.seed));
-    spec.attribute("penumbra:pixelsamples", std::to_string(options.pixelSamplesX) + " " +
-                                                std::to_string(options.pixelSamplesY));
-    float shutter[2] = {options.shutterOpen, options.shutterClose};
-    spec.attribute("penumbra:shutter", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, 2), shutter);
-    spec.attribute("penumbra:hider", meta.hider);
-    if (!meta.commit.empty()) spec.attribute("penumbra:commit", meta.commit);
-    if (!meta.fingerprint.empty()) spec.attribute("penumbra:fingerprint", meta.fingerprint);
+    attr.floats["worldtocamera"] = rowMajor(meta.cameraFromWorld);
+    attr.floats["worldtoscreen"] = rowMajor(meta.screenFromWorld);
+    attr.ints["penumbra:frame"] = meta.frame;
+    attr.text["penumbra:seed"] = std::to_string(meta.seed);
+    attr.text["penumbra:pixelsamples"] =
+        std::to_string(options.pixelSamplesX) + " " + std::to_string(options.pixelSamplesY);
+    attr.floats["penumbra:shutter"] = {options.shutterOpen, options.shutterClose};
+    attr.text["penumbra:hider"] = meta.hider;
+    if (!meta.commit.empty()) attr.text["penumbra:commit"] = meta.commit;
+    if (!meta.fingerprint.empty()) attr.text["penumbra:fingerprint"] = meta.fingerprint;
     // The same in words, for formats that keep no attributes of their own (TIFF).
     std::ostringstream about;
     about << "Penumbra " PENUMBRA_VERSION << (meta.commit.empty() ? "" : " " + meta.commit)
@@ -220,9 +193,10 @@ void writeImage(const std::string &name, const std::string &format, const std::s
           << options.pixelSamplesY << ", Shutter " << options.shutterOpen << " "
           << options.shutterClose << ", seed " << meta.seed << ", hider " << meta.hider;
     if (!meta.fingerprint.empty()) about << ", fingerprint " << meta.fingerprint;
-    spec.attribute("ImageDescription", about.str());
+    attr.text["ImageDescription"] = about.str();
 
-    std::vector<float> pixels(size_t(w) * h * nch);
+    std::vector<float> &pixels = image.pixels;
+    pixels.resize(size_t(w) * h * nch);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             int fx = rect.x0 + x, fy = rect.y0 + y;
@@ -242,18 +216,16 @@ void writeImage(const std::string &name, const std::string &format, const std::s
                     float dither = q.dither * (2 * rng.uniform() - 1);
                     v = std::round(q.zero + (q.one - q.zero) * v + dither);
                     v = std::clamp(v, q.min, q.max);
-                    if (ch.type == OIIO::TypeDesc::UINT8)
+                    if (ch.type == PixelType::UInt8)
                         v /= 255.0f;
-                    else if (ch.type == OIIO::TypeDesc::UINT16)
+                    else if (ch.type == PixelType::UInt16)
                         v /= 65535.0f;
                 }
                 pixels[(size_t(y) * w + x) * nch + c] = v;
             }
         }
 
-    writeAtomically(name, format, spec, where, [&](OIIO::ImageOutput &out) {
-        return out.write_image(OIIO::TypeDesc::FLOAT, pixels.data());
-    });
+    write(name, format, image, where);
 }
 
 // An OpenEXR deep image of every sample each pixel saw, front to back. A pixel's samples lie
@@ -264,20 +236,18 @@ void writeDeepImage(const std::string &name, const std::string &compression, con
                     const Options &options, const FrameMetadata &meta,
                     const SourceLocation &where) {
     int w = film.width(), h = film.height();
-    OIIO::ImageSpec spec(w, h, 5, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = {"R", "G", "B", "A", "Z"};
-    spec.alpha_channel = 3;
-    spec.z_channel = 4;
-    spec.deep = true;
-    spec.attribute("compression", compression.empty() ? "zips" : compression);
-    spec.attribute("Software", "Penumbra " PENUMBRA_VERSION);
-    std::vector<float> wc = rowMajor(meta.cameraFromWorld), ws = rowMajor(meta.screenFromWorld);
-    spec.attribute("worldtocamera", OIIO::TypeMatrix, wc.data());
-    spec.attribute("worldtoscreen", OIIO::TypeMatrix, ws.data());
-    spec.attribute("penumbra:frame", meta.frame);
-    if (!meta.fingerprint.empty()) spec.attribute("penumbra:fingerprint", meta.fingerprint);
-    OIIO::DeepData deep;
-    deep.init(spec);
+    Image image;
+    image.width = w, image.height = h;
+    image.channels = {"R", "G", "B", "A", "Z"};
+    image.types.assign(5, PixelType::Float);
+    ImageAttributes &attr = image.attributes;
+    attr.text["compression"] = compression.empty() ? "zips" : compression;
+    attr.text["Software"] = "Penumbra " PENUMBRA_VERSION;
+    attr.floats["worldtocamera"] = rowMajor(meta.cameraFromWorld);
+    attr.floats["worldtoscreen"] = rowMajor(meta.screenFromWorld);
+    attr.ints["penumbra:frame"] = meta.frame;
+    if (!meta.fingerprint.empty()) attr.text["penumbra:fingerprint"] = meta.fingerprint;
+    image.deepCounts.resize(size_t(w) * h);
     float share = 1.0f / float(film.samplesPerPixel());
     std::vector<DeepSample> sorted;
     for (int y = 0; y < h; ++y)
@@ -286,20 +256,19 @@ void writeDeepImage(const std::string &name, const std::string &compression, con
             sorted = film.deepSamples(x, y);
             std::stable_sort(sorted.begin(), sorted.end(),
                              [](const DeepSample &a, const DeepSample &b) { return a.z < b.z; });
-            deep.set_samples(pixel, int(sorted.size()));
+            image.deepCounts[size_t(pixel)] = uint32_t(sorted.size());
             float covered = 0;  // of the pixel, by the nearer samples
             for (size_t k = 0; k < sorted.size(); ++k) {
                 const DeepSample &s = sorted[k];
                 float left = std::max(1 - covered, 1e-6f), scale = share * options.gain / left;
                 float c[3] = {s.r, s.g, s.b};
-                for (int i = 0; i < 3; ++i) deep.set_deep_value(pixel, i, int(k), c[i] * scale);
-                deep.set_deep_value(pixel, 3, int(k), std::min(s.a * share / left, 1.0f));
-                deep.set_deep_value(pixel, 4, int(k), s.z);
+                for (int i = 0; i < 3; ++i) image.pixels.push_back(c[i] * scale);
+                image.pixels.push_back(std::min(s.a * share / left, 1.0f));
+                image.pixels.push_back(s.z);
                 covered += s.a * share;
             }
         }
-    writeAtomically(name, "openexr", spec, where,
-                    [&](OIIO::ImageOutput &out) { return out.write_deep_image(deep); });
+    write(name, "openexr", image, where);
 }
 
 }  // namespace
@@ -364,20 +333,16 @@ namespace penumbra {
 std::string readFingerprint(const std::string &name) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(name, ec)) return "";
-    auto in = OIIO::ImageInput::open(name);
-    if (!in) {
-        (void)OIIO::geterror();  // a file we did not write: not finished, so rendered again
-        return "";
-    }
-    const OIIO::ImageSpec &spec = in->spec();
-    std::string fingerprint = spec.get_string_attribute("penumbra:fingerprint");
-    if (fingerprint.empty()) {
-        std::string about = spec.get_string_attribute("ImageDescription");
-        size_t at = about.find("fingerprint ");
-        if (at != std::string::npos) fingerprint = about.substr(at + 12, 16);
-    }
-    in->close();
-    return fingerprint;
+    Image image;
+    ReadOptions header;
+    header.pixels = false;
+    // A file we did not write (or cannot read) is not finished, so it is rendered again.
+    if (!readImageFile(name, image, header).empty()) return "";
+    const std::string *fingerprint = image.attributes.findText("penumbra:fingerprint");
+    if (fingerprint) return *fingerprint;
+    const std::string *about = image.attributes.findText("ImageDescription");
+    size_t at = about ? about->find("fingerprint ") : std::string::npos;
+    return at != std::string::npos ? about->substr(at + 12, 16) : "";
 }
 
 }  // namespace penumbra

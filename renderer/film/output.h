@@ -1,5 +1,5 @@
 // Writes a Display from the film: channels by mode, exposure, quantize and dither; TIFF, PNG,
-// OpenEXR through OIIO, and depth files (zfile, shadow) with their camera matrices.
+// OpenEXR (renderer/image), and depth files (zfile, shadow) with their camera matrices.
 #pragma once
 
 #include <string>

@@ -125,7 +125,8 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
       camera(Camera::fromOptions(pass_.options)),
       layout(layoutFor(pass_.options, diagnostics_)),
       lights(lights_),
-      textures(diagnostics_, texturePath(pass_.options), pass_.environments),
+      textures(diagnostics_, texturePath(pass_.options), pass_.environments,
+               pass_.options.textureMemoryKB / 1024),
       rays(rays_),
       film(pass_.options.xres, pass_.options.yres, pass_.options.filter, layout) {
     for (const Primitive &p : scene.primitives) {

@@ -5,9 +5,8 @@
 #include <map>
 #include <sstream>
 
-#include <OpenImageIO/imagebufalgo.h>
-
 #include "renderer/geometry/subdivision.h"
+#include "renderer/image/imagelibrary.h"
 #include "renderer/ri/ricontext.h"
 #include "renderer/rib/args.h"
 #include "shading/envmap.h"
@@ -252,18 +251,13 @@ bool RiContext::handleGeometry(const Request &req) {
 bool RiContext::handleTextures(const Request &req) {
     const std::string &n = req.name;
     // The conversion runs as a job, after the frames before it have written their images.
-    auto make = [&](OIIO::ImageBufAlgo::MakeTextureMode mode, const std::string &in,
-                    const std::string &out, const std::string &swrap, const std::string &twrap) {
+    auto make = [&](TextureKind kind, const std::string &in, const std::string &out,
+                    const std::string &swrap, const std::string &twrap) {
         std::vector<std::string> dirs = searchPath("texture");
         Diagnostics *diagnostics = &diagnostics_;
         SourceLocation where = req.where;
         std::string request = n;
         auto job = [=] {
-            OIIO::ImageSpec config;
-            config.tile_width = config.tile_height = 64;
-            // Whatever the name (.tex, .shad, .env), the texture is a tiled, mipmapped TIFF.
-            config.attribute("maketx:fileformatname", "tiff");
-            if (!swrap.empty()) config.attribute("wrapmodes", swrap + "," + twrap);
             std::string src = in;
             std::error_code ec;
             if (!std::filesystem::exists(src, ec))
@@ -276,10 +270,17 @@ bool RiContext::handleTextures(const Request &req) {
                     where, request + ": \"" + src + "\" is not a regular file; nothing is made");
                 return;
             }
-            std::stringstream log;
-            if (!OIIO::ImageBufAlgo::make_texture(mode, src, out, config, &log))
-                diagnostics->warning(where, request + ": cannot make \"" + out + "\" from \"" + in +
-                                                "\": " + OIIO::geterror());
+            // Whatever the name (.tex, .shad, .env), the texture is a tiled, mipmapped TIFF.
+            std::string error;
+            try {
+                error = imageLibrary().makeTexture(kind, src, out,
+                                                   swrap.empty() ? "" : swrap + "," + twrap);
+            } catch (const ImageLibraryError &e) {
+                error = e.what();
+            }
+            if (!error.empty())
+                diagnostics->warning(
+                    where, request + ": cannot make \"" + out + "\" from \"" + in + "\": " + error);
         };
         if (onJob_) onJob_(Job{nullptr, job, out});
     };
@@ -290,20 +291,20 @@ bool RiContext::handleTextures(const Request &req) {
         stringArg(req, &i);  // filter: OIIO's own resampling filter is used
         numberArgs(req, &i, 2);
         parseParamList(req, i, declarations_);
-        make(OIIO::ImageBufAlgo::MakeTxTexture, in, out, swrap, twrap);
+        make(TextureKind::Texture, in, out, swrap, twrap);
         return true;
     }
     if (n == "MakeLatLongEnvironment") {
         size_t i = 0;
         std::string in = stringArg(req, &i), out = stringArg(req, &i);
-        make(OIIO::ImageBufAlgo::MakeTxEnvLatl, in, out, "periodic", "clamp");
+        make(TextureKind::LatLong, in, out, "periodic", "clamp");
         return true;
     }
     if (n == "MakeShadow") {
         size_t i = 0;
         std::string in = stringArg(req, &i), out = stringArg(req, &i);
         parseParamList(req, i, declarations_);
-        make(OIIO::ImageBufAlgo::MakeTxShadow, in, out, "", "");
+        make(TextureKind::Shadow, in, out, "", "");
         return true;
     }
     if (n == "MakeCubeFaceEnvironment") {

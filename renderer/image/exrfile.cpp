@@ -1,0 +1,151 @@
+#include "renderer/image/exrfile.h"
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfMatrixAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfTestFile.h>
+#include <OpenEXR/ImfVecAttribute.h>
+
+#include <Imath/half.h>
+
+#include <exception>
+
+namespace penumbra {
+
+namespace {
+
+// OIIO's names for the attributes OpenEXR names itself.
+const std::pair<const char *, const char *> renamed[] = {{"worldtocamera", "worldToCamera"},
+                                                         {"worldtoscreen", "worldToScreen"},
+                                                         {"ImageDescription", "comments"},
+                                                         {"DateTime", "capDate"}};
+
+std::string exrName(const std::string &name) {
+    for (const auto &[oiio, exr] : renamed)
+        if (name == oiio) return exr;
+    return name;
+}
+std::string oiioName(const std::string &name) {
+    for (const auto &[oiio, exr] : renamed)
+        if (name == exr) return oiio;
+    return name;
+}
+
+Imf::Compression compressionOf(std::string name) {
+    name = name.substr(0, name.find(':'));  // "zip:4": OIIO's level suffix
+    if (name == "none") return Imf::NO_COMPRESSION;
+    if (name == "rle") return Imf::RLE_COMPRESSION;
+    if (name == "zips") return Imf::ZIPS_COMPRESSION;
+    if (name == "piz") return Imf::PIZ_COMPRESSION;
+    if (name == "pxr24") return Imf::PXR24_COMPRESSION;
+    if (name == "b44") return Imf::B44_COMPRESSION;
+    if (name == "b44a") return Imf::B44A_COMPRESSION;
+    if (name == "dwaa") return Imf::DWAA_COMPRESSION;
+    if (name == "dwab") return Imf::DWAB_COMPRESSION;
+    return Imf::ZIP_COMPRESSION;  // OIIO's default, and what an unknown name falls back to
+}
+
+Imath::M44f matrixOf(const std::vector<float> &v) {
+    Imath::M44f m;
+    for (int i = 0; i < 16; ++i) m[i / 4][i % 4] = v[size_t(i)];
+    return m;
+}
+
+}  // namespace
+
+std::string writeExr(const std::string &path, const Image &image) {
+    try {
+        int w = image.width, h = image.height, nch = image.channelCount();
+        int fw = image.fullWidth ? image.fullWidth : w,
+            fh = image.fullHeight ? image.fullHeight : h;
+        Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(fw - 1, fh - 1));
+        Imath::Box2i data(Imath::V2i(image.x, image.y),
+                          Imath::V2i(image.x + w - 1, image.y + h - 1));
+        const std::string *compression = image.attributes.findText("compression");
+        Imf::Header header(display, data, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y,
+                           compressionOf(compression ? *compression : "zip"));
+        Imf::FrameBuffer frame;
+        // OpenEXR writes a channel from a slice of its own type: half channels get their own.
+        std::vector<std::vector<half>> halves(static_cast<size_t>(nch));
+        size_t n = size_t(w) * size_t(h);
+        for (int c = 0; c < nch; ++c) {
+            const std::string &name = image.channels[size_t(c)];
+            // OpenEXR holds half, float and uint: quantized channels become half, as in OIIO.
+            if (image.types[size_t(c)] == PixelType::Float) {
+                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
+                frame.insert(name, Imf::Slice::Make(Imf::FLOAT, image.pixels.data() + c, data,
+                                                    sizeof(float) * size_t(nch),
+                                                    sizeof(float) * size_t(nch) * size_t(w)));
+                continue;
+            }
+            std::vector<half> &hv = halves[size_t(c)];
+            hv.resize(n);
+            for (size_t i = 0; i < n; ++i) hv[i] = half(image.pixels[i * size_t(nch) + size_t(c)]);
+            header.channels().insert(name, Imf::Channel(Imf::HALF));
+            frame.insert(name, Imf::Slice::Make(Imf::HALF, hv.data(), data, sizeof(half),
+                                                sizeof(half) * size_t(w)));
+        }
+        for (const auto &[name, value] : image.attributes.text)
+            if (name != "compression") header.insert(exrName(name), Imf::StringAttribute(value));
+        for (const auto &[name, value] : image.attributes.ints)
+            header.insert(exrName(name), Imf::IntAttribute(value));
+        for (const auto &[name, value] : image.attributes.floats) {
+            if (value.size() == 16)
+                header.insert(exrName(name), Imf::M44fAttribute(matrixOf(value)));
+            else if (value.size() == 2)
+                header.insert(exrName(name), Imf::V2fAttribute(Imath::V2f(value[0], value[1])));
+            else if (value.size() == 1)
+                header.insert(exrName(name), Imf::FloatAttribute(value[0]));
+        }
+        Imf::OutputFile out(path.c_str(), header);
+        out.setFrameBuffer(frame);
+        out.writePixels(h);
+        return "";
+    } catch (const std::exception &e) {
+        return e.what();
+    }
+}
+
+std::string readExrHeader(const std::string &path, Image &image) {
+    try {
+        Imf::InputFile in(path.c_str());
+        const Imf::Header &header = in.header();
+        image = Image{};
+        Imath::Box2i data = header.dataWindow(), display = header.displayWindow();
+        image.x = data.min.x, image.y = data.min.y;
+        image.width = data.max.x - data.min.x + 1, image.height = data.max.y - data.min.y + 1;
+        image.fullWidth = display.max.x - display.min.x + 1;
+        image.fullHeight = display.max.y - display.min.y + 1;
+        for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+            image.channels.push_back(it.name());
+            image.types.push_back(it.channel().type == Imf::HALF ? PixelType::Half
+                                                                 : PixelType::Float);
+        }
+        for (auto it = header.begin(); it != header.end(); ++it) {
+            std::string name = oiioName(it.name());
+            const Imf::Attribute &a = it.attribute();
+            if (auto *s = dynamic_cast<const Imf::StringAttribute *>(&a))
+                image.attributes.text[name] = s->value();
+            else if (auto *i = dynamic_cast<const Imf::IntAttribute *>(&a))
+                image.attributes.ints[name] = i->value();
+            else if (auto *m = dynamic_cast<const Imf::M44fAttribute *>(&a)) {
+                std::vector<float> v(16);
+                for (int k = 0; k < 16; ++k) v[size_t(k)] = m->value()[k / 4][k % 4];
+                image.attributes.floats[name] = v;
+            }
+        }
+        return "";
+    } catch (const std::exception &e) {
+        return e.what();
+    }
+}
+
+bool isExrFile(const std::string &path) { return Imf::isOpenExrFile(path.c_str()); }
+
+}  // namespace penumbra

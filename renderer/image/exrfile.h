@@ -1,0 +1,19 @@
+// OpenEXR files through the OpenEXR library itself, without the image library plugin: the
+// format of a render's own output (flat scanlines; deep images go through the plugin).
+#pragma once
+
+#include <string>
+
+#include "renderer/image/image.h"
+
+namespace penumbra {
+
+// Writes a flat image with OIIO's names for its attributes mapped to OpenEXR's (worldtocamera
+// as worldToCamera, ImageDescription as comments), as OIIO would: "" or why not.
+std::string writeExr(const std::string &path, const Image &image);
+// Reads the header's attributes (under the same names) and the windows: "" or why not.
+std::string readExrHeader(const std::string &path, Image &image);
+// Whether the file starts as an OpenEXR file does.
+bool isExrFile(const std::string &path);
+
+}  // namespace penumbra

@@ -1,0 +1,56 @@
+#include "renderer/image/imagefile.h"
+
+#include <filesystem>
+
+#include "renderer/image/exrfile.h"
+#include "renderer/image/pngfile.h"
+
+namespace penumbra {
+
+namespace {
+
+std::string formatOf(const std::string &path, const std::string &format) {
+    if (!format.empty()) return format == "exr" ? "openexr" : format;
+    std::string ext = std::filesystem::path(path).extension().string();
+    for (char &c : ext) c = char(std::tolower(c));
+    if (ext == ".exr") return "openexr";
+    if (ext == ".png") return "png";
+    if (ext == ".tif" || ext == ".tiff") return "tiff";
+    return ext.empty() ? "tiff" : ext.substr(1);
+}
+
+}  // namespace
+
+std::string writeImageFile(const std::string &path, const std::string &format, const Image &image) {
+    std::string kind = formatOf(path, format);
+    std::string tmp = path + ".penumbra-tmp";
+    std::string error;
+    try {
+        if (kind == "openexr" && !image.deep())
+            error = writeExr(tmp, image);
+        else if (kind == "png")
+            error = writePng(tmp, image);
+        else
+            error = imageLibrary().write(tmp, kind, image);
+    } catch (const ImageLibraryError &e) {
+        error = e.what();
+    }
+    std::error_code ec;
+    if (error.empty()) {
+        std::filesystem::rename(tmp, path, ec);
+        if (ec) error = ec.message();
+    }
+    if (!error.empty()) std::filesystem::remove(tmp, ec);
+    return error;
+}
+
+std::string readImageFile(const std::string &path, Image &image, const ReadOptions &opt) {
+    if (!opt.pixels && isExrFile(path)) return readExrHeader(path, image);
+    try {
+        return imageLibrary().read(path, image, opt);
+    } catch (const ImageLibraryError &e) {
+        return e.what();
+    }
+}
+
+}  // namespace penumbra

@@ -1,0 +1,18 @@
+// Image files by format: OpenEXR (flat) and PNG natively, everything else (TIFF, deep OpenEXR,
+// other formats to read) through the image library plugin.
+#pragma once
+
+#include <string>
+
+#include "renderer/image/imagelibrary.h"
+
+namespace penumbra {
+
+// Writes `image` to `path` as `format` ("openexr", "png", "tiff"; "" for the extension's):
+// "" or why not. Never leaves a half-written file under `path`: it is written beside it first.
+std::string writeImageFile(const std::string &path, const std::string &format, const Image &image);
+// Reads an image through the plugin: "" or why not. A header alone of an OpenEXR file is read
+// natively.
+std::string readImageFile(const std::string &path, Image &image, const ReadOptions &opt = {});
+
+}  // namespace penumbra

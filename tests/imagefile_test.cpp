@@ -1,0 +1,188 @@
+// Image files: OpenEXR and PNG written natively read back in OpenImageIO as OIIO's own writers'
+// files do; other formats go through the plugin; nothing half-written is left behind.
+#include <catch2/catch.hpp>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "renderer/image/exrfile.h"
+#include "renderer/image/imagefile.h"
+
+using namespace penumbra;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch() {
+    fs::path d = fs::temp_directory_path() / ("penumbra-imagefile-" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+}
+
+// A w x h image of `names` channels, each value a different multiple of 1/255 (so that 8-bit
+// quantization keeps it), with alpha below colour where there is alpha.
+Image testImage(int w, int h, std::vector<std::string> names, PixelType type) {
+    Image image;
+    image.width = w, image.height = h;
+    image.channels = names;
+    image.types.assign(names.size(), type);
+    int nch = int(names.size()), alpha = image.channelIndex("A");
+    for (int p = 0; p < w * h; ++p)
+        for (int c = 0; c < nch; ++c) {
+            int q = (p * 37 + c * 91) % 256;
+            if (alpha >= 0 && c != alpha) q = q * ((p * 53) % 256) / 255;  // premultiplied
+            if (c == alpha) q = (p * 53) % 256;
+            image.pixels.push_back(float(q) / 255.0f);
+        }
+    image.attributes.text["Software"] = "test";
+    image.attributes.text["ImageDescription"] = "a test image";
+    image.attributes.text["penumbra:fingerprint"] = "0123456789abcdef";
+    image.attributes.ints["penumbra:frame"] = 7;
+    std::vector<float> m(16);
+    for (int i = 0; i < 16; ++i) m[size_t(i)] = float(i) * 0.5f;
+    image.attributes.floats["worldtocamera"] = m;
+    image.attributes.floats["worldtoscreen"] = m;
+    image.attributes.floats["penumbra:shutter"] = {0.25f, 0.5f};
+    return image;
+}
+
+// What OIIO reads from a file: its spec and its pixels as float.
+struct Read {
+    OIIO::ImageSpec spec;
+    std::vector<float> pixels;
+};
+Read oiioRead(const std::string &path) {
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    Read r{in->spec(), {}};
+    r.pixels.resize(size_t(r.spec.image_pixels()) * size_t(r.spec.nchannels));
+    REQUIRE(in->read_image(0, 0, 0, r.spec.nchannels, OIIO::TypeDesc::FLOAT, r.pixels.data()));
+    return r;
+}
+
+// 8-bit codes of [0, 1] values: OIIO converts by multiplying with 1/255, not dividing by 255.
+std::vector<long> codes(const std::vector<float> &v) {
+    std::vector<long> out;
+    for (float f : v) out.push_back(std::lround(f * 255.0f));
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("native OpenEXR: half and float channels, the crop window and the attributes") {
+    Image image = testImage(6, 4, {"R", "G", "B", "A", "Z"}, PixelType::Float);
+    image.types[1] = PixelType::Half;
+    image.x = 3, image.y = 2, image.fullWidth = 20, image.fullHeight = 10;
+    image.pixels[4] = 1e30f;  // a far depth keeps its float
+    image.attributes.text["compression"] = "piz";
+    std::string path = (scratch() / "native.exr").string();
+    REQUIRE(writeImageFile(path, "openexr", image) == "");
+    CHECK(!fs::exists(path + ".penumbra-tmp"));
+    Read r = oiioRead(path);
+    CHECK(r.spec.width == 6);
+    CHECK(r.spec.height == 4);
+    CHECK(r.spec.x == 3);
+    CHECK(r.spec.y == 2);
+    CHECK(r.spec.full_width == 20);
+    CHECK(r.spec.full_height == 10);
+    CHECK(r.spec.channelformat(0) == OIIO::TypeDesc::FLOAT);
+    CHECK(r.spec.channelformat(1) == OIIO::TypeDesc::HALF);
+    CHECK(r.spec.get_string_attribute("compression") == "piz");
+    CHECK(r.spec.get_string_attribute("ImageDescription") == "a test image");
+    CHECK(r.spec.get_string_attribute("penumbra:fingerprint") == "0123456789abcdef");
+    CHECK(r.spec.get_int_attribute("penumbra:frame") == 7);
+    const OIIO::ParamValue *wc = r.spec.find_attribute("worldtocamera", OIIO::TypeMatrix);
+    REQUIRE(wc);
+    CHECK(static_cast<const float *>(wc->data())[6] == 3.0f);  // row 1, column 2
+    CHECK(r.spec.find_attribute("worldtoscreen", OIIO::TypeMatrix) != nullptr);
+    // OIIO orders R G B A Z as written: values exact in float, to half's precision in half.
+    for (size_t p = 0; p < 24; ++p)
+        for (size_t c = 0; c < 5; ++c) {
+            float want = image.pixels[p * 5 + c], got = r.pixels[p * 5 + c];
+            if (c == 1)
+                CHECK(got == Approx(want).margin(1e-3));
+            else
+                CHECK(got == want);
+        }
+    // The header alone, read natively, under OIIO's names.
+    Image header;
+    ReadOptions headerOnly;
+    headerOnly.pixels = false;
+    REQUIRE(readImageFile(path, header, headerOnly) == "");
+    CHECK(header.width == 6);
+    CHECK(header.x == 3);
+    REQUIRE(header.attributes.findText("ImageDescription"));
+    CHECK(*header.attributes.findText("ImageDescription") == "a test image");
+    CHECK(header.attributes.findFloats("worldtocamera", 16) != nullptr);
+    CHECK(header.attributes.findFloats("worldtoscreen", 16) != nullptr);
+    CHECK(header.attributes.ints.at("penumbra:frame") == 7);
+}
+
+TEST_CASE("native PNG matches OIIO's PNG writer to the bit, alpha divided out, text kept") {
+    for (int channels : {1, 2, 3, 4})
+        for (PixelType type : {PixelType::UInt8, PixelType::UInt16}) {
+            std::vector<std::string> names = {"R", "G", "B", "A"};
+            if (channels == 1) names = {"Y"};
+            if (channels == 2) names = {"Y", "A"};
+            if (channels == 3) names = {"R", "G", "B"};
+            INFO(channels << " channels, " << (type == PixelType::UInt8 ? 8 : 16) << " bits");
+            Image image = testImage(9, 7, names, type);
+            std::string native = (scratch() / "native.png").string(),
+                        viaOiio = (scratch() / "oiio.png").string();
+            REQUIRE(writeImageFile(native, "png", image) == "");
+            REQUIRE(imageLibrary().write(viaOiio, "png", image) == "");
+            Read a = oiioRead(native), b = oiioRead(viaOiio);
+            CHECK(a.spec.nchannels == channels);
+            CHECK(a.spec.format == b.spec.format);
+            CHECK(a.pixels == b.pixels);
+            CHECK(a.spec.get_string_attribute("ImageDescription") == "a test image");
+            CHECK(a.spec.get_string_attribute("penumbra:fingerprint") == "0123456789abcdef");
+        }
+}
+
+TEST_CASE("other formats go through the plugin, and a failed write leaves no file") {
+    Image image = testImage(5, 3, {"R", "G", "B"}, PixelType::UInt8);
+    std::string tif = (scratch() / "plugin.tif").string();
+    REQUIRE(writeImageFile(tif, "", image) == "");
+    Read r = oiioRead(tif);
+    CHECK(r.spec.format == OIIO::TypeDesc::UINT8);
+    CHECK(codes(r.pixels) == codes(image.pixels));
+    // Read back through the plugin too.
+    Image back;
+    REQUIRE(readImageFile(tif, back) == "");
+    CHECK(codes(back.pixels) == codes(image.pixels));
+    CHECK(back.types[0] == PixelType::UInt8);
+    // A deep OpenEXR goes through the plugin as well.
+    Image deep;
+    deep.width = 2, deep.height = 1;
+    deep.channels = {"R", "G", "B", "A", "Z"};
+    deep.types.assign(5, PixelType::Float);
+    deep.deepCounts = {2, 0};
+    deep.pixels = {0.1f, 0.2f, 0.3f, 0.5f, 1.0f, 0.4f, 0.4f, 0.4f, 0.5f, 2.0f};
+    std::string deepPath = (scratch() / "deep.exr").string();
+    REQUIRE(writeImageFile(deepPath, "openexr", deep) == "");
+    auto in = OIIO::ImageInput::open(deepPath);
+    REQUIRE(in);
+    CHECK(in->spec().deep);
+    // Into a folder that does not exist: why, and nothing under either name.
+    for (const char *format : {"openexr", "png", "tiff"}) {
+        INFO(format);
+        std::string bad = (scratch() / "missing" / "x.img").string();
+        CHECK(writeImageFile(bad, format, image) != "");
+        CHECK(!fs::exists(bad));
+        CHECK(!fs::exists(bad + ".penumbra-tmp"));
+    }
+    // Not an image at all.
+    std::string text = (scratch() / "text.exr").string();
+    std::ofstream(text) << "not an image";
+    Image none;
+    CHECK(readImageFile(text, none) != "");
+    ReadOptions headerOnly;
+    headerOnly.pixels = false;
+    CHECK(readImageFile(text, none, headerOnly) != "");
+    CHECK(!isExrFile(text));
+}
