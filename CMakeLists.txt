@@ -33,6 +33,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(PNG REQUIRED)
+find_package(TIFF REQUIRED)
 find_package(TBB REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(glm REQUIRED)
@@ -73,13 +74,13 @@ target_include_directories(penumbra_core PUBLIC
   ${OSD_INCLUDE_DIR})
 target_compile_definitions(penumbra_core PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_core PUBLIC penumbra_hider TBB::tbb ZLIB::ZLIB glm::glm embree
-  ${OSD_CPU_LIBRARY} OpenEXR::OpenEXR PNG::PNG ${CMAKE_DL_LIBS})
+  ${OSD_CPU_LIBRARY} OpenEXR::OpenEXR PNG::PNG TIFF::TIFF ${CMAKE_DL_LIBS})
 set_target_properties(penumbra_core PROPERTIES EXPORT_NAME renderer)
 add_library(Penumbra::renderer ALIAS penumbra_core)
 
 # The image library plugin: OpenImageIO behind renderer/image/imagelibrary.h, loaded on first
 # use (beside the program, or installed in lib/penumbra), so that a frame that needs no texture
-# and writes OpenEXR or PNG starts without OIIO's 260 shared libraries.
+# and writes OpenEXR, PNG or TIFF starts without OIIO's 260 shared libraries.
 add_library(penumbra_oiio MODULE renderer/image/plugin/oiio.cpp)
 target_include_directories(penumbra_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(penumbra_oiio PRIVATE PkgConfig::OIIO)

@@ -75,8 +75,9 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
                "\nProjection \"perspective\"\nTranslate 0 0 3\nWorldBegin\n" + surface +
                "\nSphere 1 -1 1 360\nWorldEnd\n";
     };
-    // OpenEXR and PNG are written without it, and the program starts without its libraries.
-    for (const char *file : {"plain.exr", "plain.png"}) {
+    // OpenEXR, PNG and TIFF are written without it, and the program starts without its
+    // libraries.
+    for (const char *file : {"plain.exr", "plain.png", "plain.tif"}) {
         INFO(file);
         fs::remove(scratch() / file);
         Run r = run("--stats stats.json in.rib",
@@ -90,15 +91,14 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
         REQUIRE(at != std::string::npos);
         CHECK(std::stoull(json.substr(at + 12)) < (40u << 20));  // OIIO's alone are 125 MB
     }
-    // A TIFF needs it: a FILE:LINE error at the Display, and no file.
-    fs::remove(scratch() / "plain.tif");
-    Run tif = run("in.rib", scene("Display \"plain.tif\" \"tiff\" \"rgba\"", ""), missing);
-    CHECK(tif.status == 1);
-    CHECK(tif.err.find("in.rib:2: error: cannot write display \"plain.tif\": cannot load the "
-                       "image library plugin") != std::string::npos);
-    CHECK(tif.err.find("/nonexistent/penumbra_oiio.so: no such file") != std::string::npos);
-    CHECK(!fs::exists(scratch() / "plain.tif"));
-    CHECK(!fs::exists(scratch() / "plain.tif.penumbra-tmp"));
+    // A deep image needs it: a FILE:LINE error at the Display, and no file.
+    Run deep = run("in.rib", scene("Display \"deep.exr\" \"deepexr\" \"rgba\"", ""), missing);
+    CHECK(deep.status == 1);
+    CHECK(deep.err.find("in.rib:2: error: cannot write display \"deep.exr\": cannot load the "
+                        "image library plugin") != std::string::npos);
+    CHECK(deep.err.find("/nonexistent/penumbra_oiio.so: no such file") != std::string::npos);
+    CHECK(!fs::exists(scratch() / "deep.exr"));
+    CHECK(!fs::exists(scratch() / "deep.exr.penumbra-tmp"));
     // A texture needs it: a warning, and the map reads as missing.
     std::string tex = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/textures/checker.tif";
     Run texture = run("in.rib",

@@ -1,5 +1,5 @@
-// Image files: OpenEXR and PNG written natively read back in OpenImageIO as OIIO's own writers'
-// files do; other formats go through the plugin; nothing half-written is left behind.
+// Image files: OpenEXR, PNG and TIFF written natively read back in OpenImageIO as OIIO's own
+// writers' files do; other formats go through the plugin; nothing half-written is left behind.
 #include <catch2/catch.hpp>
 
 #include <OpenImageIO/imagebuf.h>
@@ -144,18 +144,50 @@ TEST_CASE("native PNG matches OIIO's PNG writer to the bit, alpha divided out, t
         }
 }
 
+TEST_CASE("native TIFF reads back in OIIO as OIIO's own TIFF does, with the camera") {
+    for (int channels : {1, 2, 3, 4, 5})
+        for (PixelType type :
+             {PixelType::UInt8, PixelType::UInt16, PixelType::Half, PixelType::Float}) {
+            std::vector<std::string> names = {"R", "G", "B", "A", "Z"};
+            names.resize(size_t(channels));
+            if (channels == 1) names = {"Z"};
+            if (channels == 2) names = {"Y", "A"};
+            INFO(channels << " channels, type " << int(type));
+            Image image = testImage(9, 7, names, type);
+            image.attributes.text["compression"] = channels == 1 ? "lzw" : "zip";
+            std::string native = (scratch() / "native.tif").string(),
+                        viaOiio = (scratch() / "oiio.tif").string();
+            REQUIRE(writeImageFile(native, "tiff", image) == "");
+            REQUIRE(imageLibrary().write(viaOiio, "tiff", image) == "");
+            Read a = oiioRead(native), b = oiioRead(viaOiio);
+            CHECK(a.spec.nchannels == channels);
+            CHECK(a.spec.format == b.spec.format);
+            CHECK(a.spec.alpha_channel == b.spec.alpha_channel);
+            CHECK(a.pixels == b.pixels);
+            CHECK(a.spec.get_string_attribute("ImageDescription") == "a test image");
+            CHECK(a.spec.get_string_attribute("compression") ==
+                  b.spec.get_string_attribute("compression"));
+            const OIIO::ParamValue *wc = a.spec.find_attribute("worldtocamera", OIIO::TypeMatrix);
+            REQUIRE(wc);
+            CHECK(static_cast<const float *>(wc->data())[6] == 3.0f);
+            CHECK(a.spec.find_attribute("worldtoscreen", OIIO::TypeMatrix) != nullptr);
+        }
+}
+
 TEST_CASE("other formats go through the plugin, and a failed write leaves no file") {
     Image image = testImage(5, 3, {"R", "G", "B"}, PixelType::UInt8);
     std::string tif = (scratch() / "plugin.tif").string();
     REQUIRE(writeImageFile(tif, "", image) == "");
-    Read r = oiioRead(tif);
-    CHECK(r.spec.format == OIIO::TypeDesc::UINT8);
-    CHECK(codes(r.pixels) == codes(image.pixels));
-    // Read back through the plugin too.
+    // Read back through the plugin.
     Image back;
     REQUIRE(readImageFile(tif, back) == "");
     CHECK(codes(back.pixels) == codes(image.pixels));
     CHECK(back.types[0] == PixelType::UInt8);
+    // Another format: OIIO's own (a Targa).
+    std::string tga = (scratch() / "plugin.tga").string();
+    REQUIRE(writeImageFile(tga, "", image) == "");
+    Read r = oiioRead(tga);
+    CHECK(codes(r.pixels) == codes(image.pixels));
     // A deep OpenEXR goes through the plugin as well.
     Image deep;
     deep.width = 2, deep.height = 1;

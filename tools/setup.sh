@@ -11,8 +11,9 @@ cd "$(dirname "$0")/.."
 mode="${1:-render}"
 
 packages=(build-essential cmake ninja-build pkg-config zlib1g-dev libosd-dev libopenimageio-dev
-          openimageio-tools libopenexr-dev libimath-dev libpng-dev libglm-dev catch2 libtbb-dev
-          libembree-dev libxsimd-dev ffmpeg slurm-wlm munge bc python3 python3-matplotlib)
+          openimageio-tools libopenexr-dev libimath-dev libpng-dev libtiff-dev libglm-dev catch2
+          libtbb-dev libembree-dev libxsimd-dev ffmpeg slurm-wlm munge bc python3
+          python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

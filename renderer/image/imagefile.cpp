@@ -4,6 +4,7 @@
 
 #include "renderer/image/exrfile.h"
 #include "renderer/image/pngfile.h"
+#include "renderer/image/tifffile.h"
 
 namespace penumbra {
 
@@ -30,6 +31,8 @@ std::string writeImageFile(const std::string &path, const std::string &format, c
             error = writeExr(tmp, image);
         else if (kind == "png")
             error = writePng(tmp, image);
+        else if (kind == "tiff")
+            error = writeTiff(tmp, image);
         else
             error = imageLibrary().write(tmp, kind, image);
     } catch (const ImageLibraryError &e) {

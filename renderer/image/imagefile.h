@@ -1,5 +1,5 @@
-// Image files by format: OpenEXR (flat) and PNG natively, everything else (TIFF, deep OpenEXR,
-// other formats to read) through the image library plugin.
+// Image files by format: OpenEXR (flat), PNG and TIFF written natively; deep OpenEXR, other
+// formats and every read of pixels through the image library plugin.
 #pragma once
 
 #include <string>
