@@ -138,12 +138,7 @@ bool latlongFromFaces(const Image images[6], int size, int channels, const std::
                             "MakeCubeFaceEnvironment: cannot write \"" + tmp + "\": " + error);
         return false;
     }
-    std::string error;
-    try {
-        error = imageLibrary().makeTexture(TextureKind::LatLong, tmp, out, "");
-    } catch (const ImageLibraryError &e) {
-        error = e.what();
-    }
+    std::string error = makeTextureFile(TextureKind::LatLong, tmp, out, "");
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
     if (!error.empty())

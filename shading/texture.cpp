@@ -35,7 +35,7 @@ uint64_t TextureService::cacheBytes() {
     return library ? library->textures().bytes() : 0;
 }
 
-const TextureService::Entry &TextureService::entry(const std::string &name) const {
+const TextureService::Entry &TextureService::entry(const std::string &name, bool handle) const {
     namespace fs = std::filesystem;
     // Lookups run per shading point: after the first, a name costs one lock-free find.
     if (auto it = entries_.find(name);
@@ -58,7 +58,7 @@ const TextureService::Entry &TextureService::entry(const std::string &name) cons
         for (size_t i = 0; e.path.empty() && i < searchPath_.size(); ++i)
             consider(fs::path(searchPath_[i]) / name);
     }
-    if (!e.path.empty()) {
+    if (handle && !e.path.empty()) {
         TextureCache *cache = cache_.load(std::memory_order_relaxed);
         if (!cache) {
             try {
@@ -75,7 +75,9 @@ const TextureService::Entry &TextureService::entry(const std::string &name) cons
     return e;
 }
 
-std::string TextureService::resolve(const std::string &name) const { return entry(name).path; }
+std::string TextureService::resolve(const std::string &name) const {
+    return entry(name, false).path;
+}
 
 const MadeEnvironment *TextureService::parallaxMap(const std::string &name) const {
     auto it = made_.find(name);

@@ -57,7 +57,8 @@ class TextureService {
         std::atomic<void *> handle{nullptr};
     };
     // Resolved once per name; later lookups read the entry without a lock or a new ustring.
-    const Entry &entry(const std::string &name) const;
+    // `handle`: OIIO's handle too (which loads the plugin); a shadow map needs only the path.
+    const Entry &entry(const std::string &name, bool handle = true) const;
 
     Diagnostics &diagnostics_;
     std::vector<std::string> searchPath_;

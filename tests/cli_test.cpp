@@ -91,6 +91,24 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
         REQUIRE(at != std::string::npos);
         CHECK(std::stoull(json.substr(at + 12)) < (40u << 20));  // OIIO's alone are 125 MB
     }
+    // Nor do shadow maps: a depth map, MakeShadow, and a light that reads the map.
+    const std::string shadowed =
+        "FrameBegin 1\nFormat 64 64 1\nDisplay \"light.z\" \"zfile\" \"z\"\n"
+        "Projection \"perspective\" \"fov\" 70\nRotate -53.1301 1 0 0\nTranslate 0 -4 3\n"
+        "WorldBegin\nSurface \"null\"\nPolygon \"P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]\n"
+        "Translate 0 1 0\nSphere 0.5 -0.5 0.5 360\nWorldEnd\nFrameEnd\n"
+        "MakeShadow \"light.z\" \"light.shad\"\n"
+        "FrameBegin 2\nFormat 32 32 1\nDisplay \"lit.exr\" \"openexr\" \"rgba\"\n"
+        "Projection \"perspective\" \"fov\" 50\nTranslate 0 0 6\nRotate -45 1 0 0\nWorldBegin\n"
+        "LightSource \"shadowspot\" 1 \"from\" [0 4 -3] \"to\" [0 0 0] \"coneangle\" 0.8 "
+        "\"shadowname\" \"light.shad\"\nSurface \"matte\"\n"
+        "Polygon \"P\" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]\nTranslate 0 1 0\nSphere 0.5 -0.5 0.5 "
+        "360\nWorldEnd\nFrameEnd\n";
+    fs::remove(scratch() / "light.shad");
+    Run shadow = run("in.rib", shadowed, missing);
+    CHECK(shadow.status == 0);
+    CHECK(shadow.err.find("warning") == std::string::npos);
+    CHECK(fs::exists(scratch() / "light.shad"));
     // A deep image needs it: a FILE:LINE error at the Display, and no file.
     Run deep = run("in.rib", scene("Display \"deep.exr\" \"deepexr\" \"rgba\"", ""), missing);
     CHECK(deep.status == 1);

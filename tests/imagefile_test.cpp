@@ -11,6 +11,7 @@
 
 #include "renderer/image/exrfile.h"
 #include "renderer/image/imagefile.h"
+#include "renderer/image/tifffile.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
@@ -172,6 +173,58 @@ TEST_CASE("native TIFF reads back in OIIO as OIIO's own TIFF does, with the came
             CHECK(static_cast<const float *>(wc->data())[6] == 3.0f);
             CHECK(a.spec.find_attribute("worldtoscreen", OIIO::TypeMatrix) != nullptr);
         }
+}
+
+TEST_CASE("float TIFF is read natively, in strips or tiles, as OIIO reads it") {
+    Image depth = testImage(37, 21, {"Z"}, PixelType::Float);
+    for (float &v : depth.pixels) v = v * 100 + 0.125f;
+    std::string strips = (scratch() / "strips.tif").string(),
+                tiles = (scratch() / "tiles.tif").string();
+    REQUIRE(writeImageFile(strips, "tiff", depth) == "");
+    {  // A tiled file, as OIIO's maketx writes maps, with a ragged last row and column of tiles.
+        OIIO::ImageSpec spec(37, 21, 1, OIIO::TypeDesc::FLOAT);
+        spec.tile_width = spec.tile_height = 16;
+        spec.attribute("ImageDescription", "tiled");
+        auto out = OIIO::ImageOutput::create(tiles);
+        REQUIRE(out->open(tiles, spec));
+        REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, depth.pixels.data()));
+        out->close();
+    }
+    for (const std::string &path : {strips, tiles}) {
+        INFO(path);
+        REQUIRE(isTiffFile(path));
+        Image native;
+        std::string error;
+        REQUIRE(readTiff(path, native, true, &error));
+        CHECK(error == "");
+        Read r = oiioRead(path);
+        CHECK(native.width == r.spec.width);
+        CHECK(native.height == r.spec.height);
+        CHECK(native.pixels == r.pixels);
+    }
+    Image header;
+    std::string error;
+    REQUIRE(readTiff(strips, header, false, &error));
+    CHECK(header.attributes.findFloats("worldtocamera", 16) != nullptr);
+    REQUIRE(header.attributes.findText("ImageDescription"));
+    CHECK(*header.attributes.findText("ImageDescription") == "a test image");
+    // 8-bit pixels are the image library's: the header is read, the pixels are not.
+    Image eight = testImage(4, 4, {"R", "G", "B"}, PixelType::UInt8);
+    std::string eightPath = (scratch() / "eight.tif").string();
+    REQUIRE(writeImageFile(eightPath, "tiff", eight) == "");
+    Image none;
+    CHECK(!readTiff(eightPath, none, true, &error));
+    CHECK(error == "");
+    CHECK(readTiff(eightPath, none, false, &error));
+    // A shadow map from the depth map is the same floats and camera.
+    std::string shad = (scratch() / "made.shad").string();
+    REQUIRE(makeTextureFile(TextureKind::Shadow, strips, shad, "") == "");
+    Image made;
+    REQUIRE(readImageFile(shad, made) == "");
+    CHECK(made.pixels == depth.pixels);
+    REQUIRE(made.attributes.findFloats("worldtoscreen", 16));
+    CHECK(*made.attributes.findFloats("worldtoscreen", 16) ==
+          *depth.attributes.findFloats("worldtoscreen", 16));
 }
 
 TEST_CASE("other formats go through the plugin, and a failed write leaves no file") {

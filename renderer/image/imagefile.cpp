@@ -49,8 +49,32 @@ std::string writeImageFile(const std::string &path, const std::string &format, c
 
 std::string readImageFile(const std::string &path, Image &image, const ReadOptions &opt) {
     if (!opt.pixels && isExrFile(path)) return readExrHeader(path, image);
+    if (isTiffFile(path)) {
+        std::string error;
+        if (readTiff(path, image, opt.pixels, &error) || !error.empty()) return error;
+    }
     try {
         return imageLibrary().read(path, image, opt);
+    } catch (const ImageLibraryError &e) {
+        return e.what();
+    }
+}
+
+std::string makeTextureFile(TextureKind kind, const std::string &in, const std::string &out,
+                            const std::string &wrapModes) {
+    // A shadow map from a depth map: the same floats and camera, written natively.
+    if (kind == TextureKind::Shadow) {
+        Image depth;
+        if (readImageFile(in, depth).empty() && depth.channelCount() == 1 &&
+            depth.types[0] == PixelType::Float &&
+            depth.attributes.findFloats("worldtocamera", 16) &&
+            depth.attributes.findFloats("worldtoscreen", 16)) {
+            depth.attributes.text["compression"] = "zip";
+            return writeImageFile(out, "tiff", depth);
+        }
+    }
+    try {
+        return imageLibrary().makeTexture(kind, in, out, wrapModes);
     } catch (const ImageLibraryError &e) {
         return e.what();
     }

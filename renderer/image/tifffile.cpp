@@ -102,4 +102,89 @@ std::string writeTiff(const std::string &path, const Image &image) {
     return "";
 }
 
+bool isTiffFile(const std::string &path) {
+    unsigned char magic[4] = {0, 0, 0, 0};
+    std::unique_ptr<FILE, int (*)(FILE *)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!f || std::fread(magic, 1, 4, f.get()) != 4) return false;
+    return (magic[0] == 'I' && magic[1] == 'I' && magic[2] == 42 && magic[3] == 0) ||
+           (magic[0] == 'M' && magic[1] == 'M' && magic[2] == 0 && magic[3] == 42);
+}
+
+bool readTiff(const std::string &path, Image &image, bool pixels, std::string *error) {
+    error->clear();
+    TIFFSetErrorHandler(onError);
+    TIFFSetWarningHandler(nullptr);
+    lastError[0] = 0;
+    std::unique_ptr<TIFF, void (*)(TIFF *)> tif(TIFFOpen(path.c_str(), "r"), &TIFFClose);
+    if (!tif) {
+        *error = lastError[0] ? lastError : "cannot read it as a TIFF file";
+        return false;
+    }
+    TIFF *t = tif.get();
+    uint32_t w = 0, h = 0;
+    uint16_t spp = 1, bps = 1, format = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
+    TIFFGetField(t, TIFFTAG_IMAGEWIDTH, &w);
+    TIFFGetField(t, TIFFTAG_IMAGELENGTH, &h);
+    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(t, TIFFTAG_BITSPERSAMPLE, &bps);
+    TIFFGetFieldDefaulted(t, TIFFTAG_SAMPLEFORMAT, &format);
+    TIFFGetFieldDefaulted(t, TIFFTAG_PLANARCONFIG, &planar);
+    if (w == 0 || h == 0 || spp == 0 || w > (1u << 20) || h > (1u << 20)) {
+        *error = "it has no pixels, or implausibly many";
+        return false;
+    }
+    image = Image{};
+    image.width = image.fullWidth = int(w);
+    image.height = image.fullHeight = int(h);
+    bool isFloat = format == SAMPLEFORMAT_IEEEFP && bps == 32;
+    PixelType type = isFloat     ? PixelType::Float
+                     : bps == 8  ? PixelType::UInt8
+                     : bps == 16 ? PixelType::UInt16
+                                 : PixelType::Float;
+    static const char *const rgba[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < spp; ++c) {
+        image.channels.push_back(spp == 1 ? "Y" : c < 4 ? rgba[c] : "channel" + std::to_string(c));
+        image.types.push_back(type);
+    }
+    char *text = nullptr;
+    if (TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &text) && text)
+        image.attributes.text["ImageDescription"] = text;
+    if (TIFFGetField(t, TIFFTAG_SOFTWARE, &text) && text) image.attributes.text["Software"] = text;
+    float *m = nullptr;
+    if (TIFFGetField(t, TIFFTAG_PIXAR_MATRIX_WORLDTOCAMERA, &m) && m)
+        image.attributes.floats["worldtocamera"].assign(m, m + 16);
+    if (TIFFGetField(t, TIFFTAG_PIXAR_MATRIX_WORLDTOSCREEN, &m) && m)
+        image.attributes.floats["worldtoscreen"].assign(m, m + 16);
+    if (!pixels) return true;
+    if (!isFloat || planar != PLANARCONFIG_CONTIG) return false;  // the image library's
+    size_t rowValues = size_t(w) * spp;
+    image.pixels.assign(rowValues * h, 0.0f);
+    auto fail = [&] {
+        *error = lastError[0] ? lastError : "cannot read its pixels";
+        return false;
+    };
+    if (TIFFIsTiled(t)) {
+        uint32_t tw = 0, th = 0;
+        TIFFGetField(t, TIFFTAG_TILEWIDTH, &tw);
+        TIFFGetField(t, TIFFTAG_TILELENGTH, &th);
+        if (tw == 0 || th == 0 || tw > 65536 || th > 65536) return fail();
+        std::vector<float> tile(size_t(tw) * th * spp);
+        if (TIFFTileSize(t) != tmsize_t(tile.size() * sizeof(float))) return fail();
+        for (uint32_t ty = 0; ty < h; ty += th)
+            for (uint32_t tx = 0; tx < w; tx += tw) {
+                if (TIFFReadTile(t, tile.data(), tx, ty, 0, 0) < 0) return fail();
+                for (uint32_t y = ty; y < std::min(h, ty + th); ++y) {
+                    size_t n = size_t(std::min(w, tx + tw) - tx) * spp;
+                    std::memcpy(&image.pixels[size_t(y) * rowValues + size_t(tx) * spp],
+                                &tile[size_t(y - ty) * tw * spp], n * sizeof(float));
+                }
+            }
+    } else {
+        if (TIFFScanlineSize(t) != tmsize_t(rowValues * sizeof(float))) return fail();
+        for (uint32_t y = 0; y < h; ++y)
+            if (TIFFReadScanline(t, &image.pixels[size_t(y) * rowValues], y, 0) < 0) return fail();
+    }
+    return true;
+}
+
 }  // namespace penumbra

@@ -15,4 +15,12 @@ namespace penumbra {
 // writes TIFF: "" or why not.
 std::string writeTiff(const std::string &path, const Image &image);
 
+// Reads the first image of a TIFF file: its header (size, channels, description, software,
+// camera matrices) always; its pixels when `pixels` and it holds 32-bit float samples
+// interleaved, in strips or tiles (depth and shadow maps; OIIO would return the same floats).
+// False, with `*error` empty, for pixels this reader leaves to the image library.
+bool readTiff(const std::string &path, Image &image, bool pixels, std::string *error);
+// Whether the file starts as a TIFF file does.
+bool isTiffFile(const std::string &path);
+
 }  // namespace penumbra

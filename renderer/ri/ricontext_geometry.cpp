@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "renderer/geometry/subdivision.h"
-#include "renderer/image/imagelibrary.h"
+#include "renderer/image/imagefile.h"
 #include "renderer/ri/ricontext.h"
 #include "renderer/rib/args.h"
 #include "shading/envmap.h"
@@ -271,13 +271,8 @@ bool RiContext::handleTextures(const Request &req) {
                 return;
             }
             // Whatever the name (.tex, .shad, .env), the texture is a tiled, mipmapped TIFF.
-            std::string error;
-            try {
-                error = imageLibrary().makeTexture(kind, src, out,
-                                                   swrap.empty() ? "" : swrap + "," + twrap);
-            } catch (const ImageLibraryError &e) {
-                error = e.what();
-            }
+            std::string error =
+                makeTextureFile(kind, src, out, swrap.empty() ? "" : swrap + "," + twrap);
             if (!error.empty())
                 diagnostics->warning(
                     where, request + ": cannot make \"" + out + "\" from \"" + in + "\": " + error);
