@@ -22,13 +22,23 @@ uint16_t compressionOf(const std::string *name) {
     return COMPRESSION_ADOBE_DEFLATE;  // "zip": OIIO's default, and an unknown name's
 }
 
-// libtiff reports through handlers; the last error is kept for the caller (per thread: frames
-// may be written while others render).
-thread_local char lastError[256];
-void onError(const char *module, const char *fmt, va_list ap) {
-    int n = std::snprintf(lastError, sizeof lastError, "%s: ", module ? module : "libtiff");
-    if (n > 0 && size_t(n) < sizeof lastError)
-        std::vsnprintf(lastError + n, sizeof lastError - size_t(n), fmt, ap);
+// libtiff's errors for one file go to that file's handler (not the process-wide one, which the
+// image library's own TIFF reader sets too): the last one is kept in `*why`.
+int keepError(TIFF *, void *why, const char *module, const char *fmt, va_list ap) {
+    char message[256];
+    std::vsnprintf(message, sizeof message, fmt, ap);
+    *static_cast<std::string *>(why) = std::string(module ? module : "libtiff") + ": " + message;
+    return 1;
+}
+int ignoreWarning(TIFF *, void *, const char *, const char *, va_list) { return 1; }
+
+using TiffFile = std::unique_ptr<TIFF, void (*)(TIFF *)>;
+TiffFile openTiff(const std::string &path, const char *mode, std::string *why) {
+    std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions *)> opts(TIFFOpenOptionsAlloc(),
+                                                                       &TIFFOpenOptionsFree);
+    TIFFOpenOptionsSetErrorHandlerExtR(opts.get(), keepError, why);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts.get(), ignoreWarning, nullptr);
+    return TiffFile(TIFFOpenExt(path.c_str(), mode, opts.get()), &TIFFClose);
 }
 
 }  // namespace
@@ -40,11 +50,9 @@ std::string writeTiff(const std::string &path, const Image &image) {
     PixelType type = image.types[0] == PixelType::Half ? PixelType::Float : image.types[0];
     int bits = type == PixelType::UInt8 ? 8 : type == PixelType::Float ? 32 : 16;
     bool isFloat = type == PixelType::Float;
-    TIFFSetErrorHandler(onError);
-    TIFFSetWarningHandler(nullptr);
-    lastError[0] = 0;
-    std::unique_ptr<TIFF, void (*)(TIFF *)> tif(TIFFOpen(path.c_str(), "w"), &TIFFClose);
-    if (!tif) return lastError[0] ? lastError : "cannot open it for writing";
+    std::string why;
+    TiffFile tif = openTiff(path, "w", &why);
+    if (!tif) return why.empty() ? "cannot open it for writing" : why;
     TIFF *t = tif.get();
     TIFFSetField(t, TIFFTAG_IMAGEWIDTH, uint32_t(w));
     TIFFSetField(t, TIFFTAG_IMAGELENGTH, uint32_t(h));
@@ -96,9 +104,9 @@ std::string writeTiff(const std::string &path, const Image &image) {
             }
         }
         if (TIFFWriteScanline(t, row.data(), uint32_t(y), 0) < 0)
-            return lastError[0] ? lastError : "the write failed";
+            return why.empty() ? "the write failed" : why;
     }
-    if (!TIFFFlush(t)) return lastError[0] ? lastError : "the write failed";
+    if (!TIFFFlush(t)) return why.empty() ? "the write failed" : why;
     return "";
 }
 
@@ -112,12 +120,10 @@ bool isTiffFile(const std::string &path) {
 
 bool readTiff(const std::string &path, Image &image, bool pixels, std::string *error) {
     error->clear();
-    TIFFSetErrorHandler(onError);
-    TIFFSetWarningHandler(nullptr);
-    lastError[0] = 0;
-    std::unique_ptr<TIFF, void (*)(TIFF *)> tif(TIFFOpen(path.c_str(), "r"), &TIFFClose);
+    std::string why;
+    TiffFile tif = openTiff(path, "r", &why);
     if (!tif) {
-        *error = lastError[0] ? lastError : "cannot read it as a TIFF file";
+        *error = why.empty() ? "cannot read it as a TIFF file" : why;
         return false;
     }
     TIFF *t = tif.get();
@@ -160,7 +166,7 @@ bool readTiff(const std::string &path, Image &image, bool pixels, std::string *e
     size_t rowValues = size_t(w) * spp;
     image.pixels.assign(rowValues * h, 0.0f);
     auto fail = [&] {
-        *error = lastError[0] ? lastError : "cannot read its pixels";
+        *error = why.empty() ? "cannot read its pixels" : why;
         return false;
     };
     if (TIFFIsTiled(t)) {
