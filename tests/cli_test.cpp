@@ -90,6 +90,13 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
         size_t at = json.find("\"at_start\": ");
         REQUIRE(at != std::string::npos);
         CHECK(std::stoull(json.substr(at + 12)) < (40u << 20));  // OIIO's alone are 125 MB
+        // --resume reads the finished frame's fingerprint without it, and leaves the frame be.
+        auto written = fs::last_write_time(scratch() / file);
+        Run again =
+            run("--resume in.rib",
+                scene(std::string("Display \"") + file + "\" \"file\" \"rgba\"", ""), missing);
+        CHECK(again.status == 0);
+        CHECK(fs::last_write_time(scratch() / file) == written);
     }
     // Nor do shadow maps: a depth map, MakeShadow, and a light that reads the map.
     const std::string shadowed =

@@ -11,6 +11,7 @@
 
 #include "renderer/image/exrfile.h"
 #include "renderer/image/imagefile.h"
+#include "renderer/image/pngfile.h"
 #include "renderer/image/tifffile.h"
 
 using namespace penumbra;
@@ -142,6 +143,20 @@ TEST_CASE("native PNG matches OIIO's PNG writer to the bit, alpha divided out, t
             CHECK(a.pixels == b.pixels);
             CHECK(a.spec.get_string_attribute("ImageDescription") == "a test image");
             CHECK(a.spec.get_string_attribute("penumbra:fingerprint") == "0123456789abcdef");
+            // The header alone, read natively (what --resume asks of a finished frame).
+            REQUIRE(isPngFile(native));
+            Image header;
+            ReadOptions headerOnly;
+            headerOnly.pixels = false;
+            REQUIRE(readImageFile(native, header, headerOnly) == "");
+            CHECK(header.width == 9);
+            CHECK(header.height == 7);
+            CHECK(header.channelCount() == channels);
+            CHECK(header.types[0] == type);
+            REQUIRE(header.attributes.findText("penumbra:fingerprint"));
+            CHECK(*header.attributes.findText("penumbra:fingerprint") == "0123456789abcdef");
+            REQUIRE(header.attributes.findText("ImageDescription"));
+            CHECK(*header.attributes.findText("ImageDescription") == "a test image");
         }
 }
 

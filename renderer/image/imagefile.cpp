@@ -49,6 +49,7 @@ std::string writeImageFile(const std::string &path, const std::string &format, c
 
 std::string readImageFile(const std::string &path, Image &image, const ReadOptions &opt) {
     if (!opt.pixels && isExrFile(path)) return readExrHeader(path, image);
+    if (!opt.pixels && isPngFile(path)) return readPngHeader(path, image);
     if (isTiffFile(path)) {
         std::string error;
         if (readTiff(path, image, opt.pixels, &error) || !error.empty()) return error;

@@ -11,7 +11,7 @@ namespace penumbra {
 // Writes `image` to `path` as `format` ("openexr", "png", "tiff"; "" for the extension's):
 // "" or why not. Never leaves a half-written file under `path`: it is written beside it first.
 std::string writeImageFile(const std::string &path, const std::string &format, const Image &image);
-// Reads an image: "" or why not. Natively a header alone of OpenEXR and TIFF files and the
+// Reads an image: "" or why not. Natively a header alone of OpenEXR, PNG and TIFF files and the
 // pixels of float TIFF (depth and shadow maps); the rest through the plugin.
 std::string readImageFile(const std::string &path, Image &image, const ReadOptions &opt = {});
 // Makes a texture file (MakeTexture and its kin) through the plugin; a shadow map from a float

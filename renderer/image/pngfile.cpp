@@ -38,7 +38,60 @@ bool writeRows(FILE *file, int width, int height, int colorType, int depth, png_
     return true;
 }
 
+// The header and text chunks, with the same care about longjmp as writeRows.
+bool readInfo(FILE *file, png_uint_32 *width, png_uint_32 *height, int *channels, int *depth,
+              std::vector<std::pair<std::string, std::string>> *text) {
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return false;
+    }
+    png_init_io(png, file);
+    png_read_info(png, info);
+    *width = png_get_image_width(png, info);
+    *height = png_get_image_height(png, info);
+    *channels = png_get_channels(png, info);
+    *depth = png_get_bit_depth(png, info);
+    png_textp chunks = nullptr;
+    int n = png_get_text(png, info, &chunks, nullptr);
+    for (int i = 0; i < n; ++i)
+        if (chunks[i].key && chunks[i].text)
+            text->emplace_back(chunks[i].key, std::string(chunks[i].text, chunks[i].text_length));
+    png_destroy_read_struct(&png, &info, nullptr);
+    return true;
+}
+
 }  // namespace
+
+bool isPngFile(const std::string &path) {
+    png_byte signature[8] = {0};
+    std::unique_ptr<FILE, int (*)(FILE *)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    return file && std::fread(signature, 1, 8, file.get()) == 8 &&
+           png_sig_cmp(signature, 0, 8) == 0;
+}
+
+std::string readPngHeader(const std::string &path, Image &image) {
+    std::unique_ptr<FILE, int (*)(FILE *)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!file) return "cannot open it";
+    png_uint_32 w = 0, h = 0;
+    int channels = 0, depth = 0;
+    std::vector<std::pair<std::string, std::string>> text;
+    if (!readInfo(file.get(), &w, &h, &channels, &depth, &text)) return "not a readable PNG file";
+    image = Image{};
+    image.width = image.fullWidth = int(w);
+    image.height = image.fullHeight = int(h);
+    static const char *const names[4][4] = {
+        {"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};
+    for (int c = 0; c < std::clamp(channels, 1, 4); ++c) {
+        image.channels.push_back(names[std::clamp(channels, 1, 4) - 1][c]);
+        image.types.push_back(depth == 16 ? PixelType::UInt16 : PixelType::UInt8);
+    }
+    for (const auto &[key, value] : text)
+        image.attributes.text[key == "Description" ? "ImageDescription" : key] = value;
+    return "";
+}
 
 std::string writePng(const std::string &path, const Image &image) {
     int w = image.width, h = image.height, nch = image.channelCount();

@@ -11,5 +11,9 @@ namespace penumbra {
 // channel's type), colour divided by alpha as PNG defines it, text attributes as text chunks
 // (ImageDescription as "Description"), as OIIO writes PNG: "" or why not.
 std::string writePng(const std::string &path, const Image &image);
+// Reads the header: size, channels and text chunks (under OIIO's names): "" or why not.
+std::string readPngHeader(const std::string &path, Image &image);
+// Whether the file starts with PNG's signature.
+bool isPngFile(const std::string &path);
 
 }  // namespace penumbra
