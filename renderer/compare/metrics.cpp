@@ -128,14 +128,9 @@ bool writeErrorImage(const std::string &path, const CompareMetrics &m, int width
     map.channels = {"Y"};
     map.types = {PixelType::Float};
     map.pixels = m.flipMap;
-    try {
-        *error = imageLibrary().colorMap(map, "magma", coloured);
-    } catch (const ImageLibraryError &e) {
-        *error = e.what();
-    }
+    *error = withImageLibrary([&](ImageLibrary &l) { return l.colorMap(map, "magma", coloured); });
     if (error->empty()) *error = writeImageFile(path, "", coloured);
-    if (!error->empty()) return false;
-    return true;
+    return error->empty();
 }
 
 }  // namespace penumbra

@@ -219,6 +219,13 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     auto gather = [&](size_t s) {
         if (!(earlyZ && zmin >= opaqueZ_[s])) todo.push_back(uint32_t(s));
     };
+    // At most one gathered sample (common in shadow maps' tiny micropolygons) costs less through
+    // the scalar test: true when it took them.
+    auto testedAlone = [&]() {
+        if (todo.size() > 1) return false;
+        if (!todo.empty()) test(todo[0]);
+        return true;
+    };
     alignas(xsimd::default_arch::alignment()) float lx[SampleLanes], ly[SampleLanes],
         lu[SampleLanes], lv[SampleLanes];
     // Loads lanes of the samples todo[k..]; past the end they repeat the last, unread.
@@ -234,11 +241,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     // The gathered samples of a static micropolygon seen through the lens: each lane shifts
     // the corners by its own circle of confusion, as test() does, then tests them.
     auto testThroughLens = [&]() {
-        // (One sample, common in shadow maps' tiny micropolygons, costs less alone.)
-        if (todo.size() <= 1) {
-            if (!todo.empty()) test(todo[0]);
-            return;
-        }
+        if (testedAlone()) return;
         counters_.sampleTests += todo.size();
         const Vec3 *P = g.positions[0];
         FloatBatch cx[4], cy[4], w[4];
@@ -407,10 +410,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     }
             }
         }
-        if (todo.size() <= 1) {
-            if (!todo.empty()) test(todo[0]);
-            return;
-        }
+        if (testedAlone()) return;
         counters_.sampleTests += todo.size();
         const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
                            g.positions[0][idx[3]]};

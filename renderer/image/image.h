@@ -60,6 +60,13 @@ struct Image {
     }
 };
 
+// The integer code of a [0, 1] value in a channel of `max` + 1 levels (255, 65535): rounded,
+// clamped, NaN as 0.
+inline unsigned quantizedCode(float v, unsigned max) {
+    v = v > 0 ? std::min(v, 1.0f) : 0.0f;
+    return unsigned(std::lround(v * float(max)));
+}
+
 // Bilinear between pixel centres, clamped at the edges, as OIIO's ImageBuf::interppixel with
 // WrapClamp, to the bit: every channel at (x, y) in pixel units into `out`.
 inline void interpolateClamped(const Image &image, float x, float y, float *out) {

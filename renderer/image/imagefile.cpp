@@ -26,18 +26,14 @@ std::string writeImageFile(const std::string &path, const std::string &format, c
     std::string kind = formatOf(path, format);
     std::string tmp = path + ".penumbra-tmp";
     std::string error;
-    try {
-        if (kind == "openexr" && !image.deep())
-            error = writeExr(tmp, image);
-        else if (kind == "png")
-            error = writePng(tmp, image);
-        else if (kind == "tiff")
-            error = writeTiff(tmp, image);
-        else
-            error = imageLibrary().write(tmp, kind, image);
-    } catch (const ImageLibraryError &e) {
-        error = e.what();
-    }
+    if (kind == "openexr" && !image.deep())
+        error = writeExr(tmp, image);
+    else if (kind == "png")
+        error = writePng(tmp, image);
+    else if (kind == "tiff")
+        error = writeTiff(tmp, image);
+    else
+        error = withImageLibrary([&](ImageLibrary &l) { return l.write(tmp, kind, image); });
     std::error_code ec;
     if (error.empty()) {
         std::filesystem::rename(tmp, path, ec);
@@ -54,11 +50,7 @@ std::string readImageFile(const std::string &path, Image &image, const ReadOptio
         std::string error;
         if (readTiff(path, image, opt.pixels, &error) || !error.empty()) return error;
     }
-    try {
-        return imageLibrary().read(path, image, opt);
-    } catch (const ImageLibraryError &e) {
-        return e.what();
-    }
+    return withImageLibrary([&](ImageLibrary &l) { return l.read(path, image, opt); });
 }
 
 std::string makeTextureFile(TextureKind kind, const std::string &in, const std::string &out,
@@ -74,11 +66,8 @@ std::string makeTextureFile(TextureKind kind, const std::string &in, const std::
             return writeImageFile(out, "tiff", depth);
         }
     }
-    try {
-        return imageLibrary().makeTexture(kind, in, out, wrapModes);
-    } catch (const ImageLibraryError &e) {
-        return e.what();
-    }
+    return withImageLibrary(
+        [&](ImageLibrary &l) { return l.makeTexture(kind, in, out, wrapModes); });
 }
 
 }  // namespace penumbra

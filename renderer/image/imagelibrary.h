@@ -63,6 +63,15 @@ class ImageLibrary {
 ImageLibrary &imageLibrary();
 // The plugin when a call above has loaded it, else nullptr: never loads it.
 ImageLibrary *loadedImageLibrary();
+// f(library), an error string ("" on success); a plugin that cannot be loaded is the error.
+template <typename F>
+std::string withImageLibrary(F &&f) {
+    try {
+        return f(imageLibrary());
+    } catch (const ImageLibraryError &e) {
+        return e.what();
+    }
+}
 
 // What the plugin exports, by this name, for this version of the interface.
 #define PENUMBRA_IMAGE_PLUGIN_ENTRY "penumbraImageLibrary"

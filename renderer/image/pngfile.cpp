@@ -107,11 +107,7 @@ std::string writePng(const std::string &path, const Image &image) {
     std::vector<png_byte> bytes(rowBytes * size_t(h));
     std::vector<unsigned> v(static_cast<size_t>(nch));
     for (size_t p = 0; p < size_t(w) * h; ++p) {
-        for (int c = 0; c < nch; ++c) {
-            float f = image.pixels[p * nch + c];
-            f = f > 0 ? std::min(f, 1.0f) : 0.0f;  // NaN too
-            v[size_t(c)] = unsigned(std::lround(f * float(max)));
-        }
+        for (int c = 0; c < nch; ++c) v[size_t(c)] = quantizedCode(image.pixels[p * nch + c], max);
         // PNG colour is not multiplied by alpha: divided back in integers, as OIIO does.
         if (alpha >= 0 && v[size_t(alpha)])
             for (int c = 0; c < nch; ++c)

@@ -94,9 +94,7 @@ std::string writeTiff(const std::string &path, const Image &image) {
             if (type == PixelType::Float) {
                 std::memcpy(&row[4 * i], &v, 4);
             } else {
-                float max = type == PixelType::UInt8 ? 255.0f : 65535.0f;
-                v = v > 0 ? std::min(v, 1.0f) : 0.0f;  // NaN too
-                auto q = uint16_t(std::lround(v * max));
+                auto q = uint16_t(quantizedCode(v, type == PixelType::UInt8 ? 255u : 65535u));
                 if (type == PixelType::UInt8)
                     row[i] = uint8_t(q);
                 else
