@@ -28,6 +28,9 @@ TEST_CASE("a fast-moving disk and sphere keep their blurred area within 0.5%") {
         CHECK(test::channelSum(*disk.film, 3) == Approx(Pi * 40 * 40).epsilon(0.005));
         FrameResult sphere = moving("Sphere 30 -30 30 360", travel);
         CHECK(test::channelSum(*sphere.film, 3) == Approx(Pi * 30 * 30).epsilon(0.005));
+        // Every piece lies within the buckets its primitive's bound, over the motion, reaches.
+        CHECK(disk.stats.piecesClipped == 0);
+        CHECK(sphere.stats.piecesClipped == 0);
         // Shading still coarsens with the blur: fewer points shaded than vertices diced.
         if (travel > 100) CHECK(sphere.stats.shadedPoints < sphere.stats.micropolygons);
     }

@@ -56,3 +56,26 @@ TEST_CASE("Option limits texturememory takes kilobytes, at least one megabyte") 
     CHECK(test::parseErrorAt("\nOption \"limits\" \"texturememory\" [-1]\n") == "test.rib:2");
     CHECK(test::parseErrorAt("Option \"limits\" \"texturememory\" [2048]\n").empty());
 }
+
+TEST_CASE(
+    "a frame that dices into more grids than the memory limit allows fails at the primitive") {
+    // 64 MB allow 8192 pieces; a sphere over a 64x64 frame at ShadingRate 0.002 dices into
+    // about 8,000 per bucket row. The error names the Sphere's line, not std::bad_alloc.
+    std::string rib =
+        "Option \"limits\" \"memory\" [64]\nFormat 64 64 1\nPixelSamples 1 1\n"
+        "Projection \"perspective\" \"fov\" [40]\nWorldBegin\n"
+        "ShadingRate 0.002\nSurface \"constant\"\nTranslate 0 0 3\n"
+        "Sphere 1 -1 1 360\nWorldEnd\n";
+    std::string where, what;
+    try {
+        test::renderRib(rib);
+    } catch (const RibError &e) {
+        where = e.where().str(), what = e.what();
+    }
+    CHECK(where == "test.rib:9");
+    CHECK_THAT(what, Catch::Contains("over what the memory limit allows"));
+    // Within the budget the same sphere renders.
+    std::string fine = rib;
+    fine.replace(fine.find("0.002"), 5, "0.5");
+    CHECK(test::renderRib(fine).stats.grids > 0);
+}

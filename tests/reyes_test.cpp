@@ -2,6 +2,7 @@
 // changes nothing that is seen.
 #include <catch2/catch.hpp>
 
+#include "renderer/dicing/piece.h"
 #include "tests/helpers.h"
 
 using namespace penumbra;
@@ -57,4 +58,28 @@ TEST_CASE("occlusion culling keeps what shows through a transparent wall and pas
         for (int x = 50; x < 96; ++x)  // the right sphere's side, past the filter's reach
             differ += part.film->pixel(x, y)[0] != spheresOnly.film->pixel(x, y)[0];
     CHECK(differ == 0);
+}
+
+TEST_CASE("pieces live while the buckets that need them are in flight, not for the whole frame") {
+    // One patch over the whole view, rendered 128 pixels wide and 128 or 1024 tall: over six
+    // times the pieces, but about as many at once (a few bucket rows' worth).
+    auto frame = [](int height) {
+        float h = height / 128.0f;
+        std::string rib = "Format 128 " + std::to_string(height) + " 1\n";
+        rib += "PixelSamples 2 2\nShadingRate 0.5\nProjection \"orthographic\"\n";
+        rib += "ScreenWindow -1 1 " + std::to_string(-h) + " " + std::to_string(h) + "\n";
+        rib += "Translate 0 0 5\nWorldBegin\nSurface \"constant\"\nPatch \"bilinear\" \"P\" [";
+        for (float y : {-h - 1, h + 1})
+            for (float x : {-2.0f, 2.0f})
+                rib += std::to_string(x) + " " + std::to_string(y) + " 0 ";
+        return renderRib(rib + "]\nWorldEnd\n", 1);
+    };
+    FrameResult low = frame(128), tall = frame(1024);
+    REQUIRE(low.stats.grids > 50);
+    CHECK(tall.stats.grids > 6 * low.stats.grids);
+    CHECK(tall.stats.piecesClipped == 0);
+    // Splitting the whole frame first would hold every piece at once, and grow as the grids do.
+    // What grows here is the primitive's coarse pieces and bucket lists, a sixteenth as many.
+    CHECK(tall.stats.memory.pieces * 2 < tall.stats.grids * sizeof(Piece));
+    CHECK(tall.stats.memory.pieces < 4 * low.stats.memory.pieces);
 }

@@ -484,29 +484,63 @@ bool Dicer::userBoundVisible(const ViewPrimitive &prim) const {
     return inFrustum(box);
 }
 
-void Dicer::split(const ViewPrimitive &prim, std::vector<Piece> &out) const {
-    if (!userBoundVisible(prim)) return;
-    Piece root;
-    root.primitive = &prim;
-    root.corner[0] = Vec2(0, 0), root.corner[1] = Vec2(1, 0);
-    root.corner[2] = Vec2(0, 1), root.corner[3] = Vec2(1, 1);
-    root.edge[Bottom].a = root.corner[0], root.edge[Bottom].b = root.corner[1];
-    root.edge[Top].a = root.corner[2], root.edge[Top].b = root.corner[3];
-    root.edge[Left].a = root.corner[0], root.edge[Left].b = root.corner[2];
-    root.edge[Right].a = root.corner[1], root.edge[Right].b = root.corner[3];
+Dicer::Bounded Dicer::root(const ViewPrimitive &prim) const {
+    Bounded root;
+    if (!userBoundVisible(prim)) return root;
+    Piece &piece = root.piece;
+    piece.primitive = &prim;
+    piece.corner[0] = Vec2(0, 0), piece.corner[1] = Vec2(1, 0);
+    piece.corner[2] = Vec2(0, 1), piece.corner[3] = Vec2(1, 1);
+    piece.edge[Bottom].a = piece.corner[0], piece.edge[Bottom].b = piece.corner[1];
+    piece.edge[Top].a = piece.corner[2], piece.edge[Top].b = piece.corner[3];
+    piece.edge[Left].a = piece.corner[0], piece.edge[Left].b = piece.corner[2];
+    piece.edge[Right].a = piece.corner[1], piece.edge[Right].b = piece.corner[3];
+    root.verdict = classify(piece);
+    return root;
+}
 
-    std::vector<Piece> stack{root};
+void Dicer::split(const Bounded &from, std::vector<Piece> &out) const {
+    splitDepthFirst(
+        from, [&](const Piece &piece) { out.push_back(piece); },
+        [](const Piece &, Verdict) { return false; });
+}
+
+void Dicer::split(const Bounded &from, const std::function<bool(const Piece &)> &coarse,
+                  std::vector<Bounded> &out) const {
+    splitDepthFirst(
+        from,
+        [&](const Piece &piece) {
+            out.push_back({piece, Verdict::Dice});
+        },
+        [&](const Piece &piece, Verdict verdict) {
+            if (verdict != Verdict::Split || piece.crossesEye || !coarse(piece)) return false;
+            out.push_back({piece, verdict});
+            return true;
+        });
+}
+
+// Depth first, children in order: the pieces come in one order however the work is divided.
+// `final` takes each piece that can be diced; `coarse` may take one still to split instead.
+template <typename Final, typename Coarse>
+void Dicer::splitDepthFirst(const Bounded &from, Final final, Coarse coarse) const {
+    if (!from.visible()) return;
+    const ViewPrimitive &prim = *from.piece.primitive;
+    std::vector<Piece> stack{from.piece};
+    bool classified = true;  // `from` is
     int examined = 0;
+    size_t finals = 0;
     while (!stack.empty()) {
         Piece piece = stack.back();
         stack.pop_back();
-        Verdict verdict = classify(piece);
+        Verdict verdict = classified ? from.verdict : classify(piece);
+        classified = false;
         if (verdict == Verdict::Cull) continue;
         if (verdict == Verdict::Dice) {
-            out.push_back(piece);
-            if (out.size() > settings_.pieceBudget) throw overBudget(prim);
+            final(piece);
+            if (++finals > settings_.pieceBudget) throw overBudget(prim);
             continue;
         }
+        if (coarse(piece, verdict)) continue;
         if (piece.depth >= settings_.maxDepth || ++examined > settings_.maxPieces) {
             diagnostics_.warningOnce("splitdepth", prim.primitive->where,
                                      "primitive split too often (degenerate or huge on screen); "
@@ -538,7 +572,7 @@ void Dicer::split(const ViewPrimitive &prim, std::vector<Piece> &out) const {
         if (!canSplit(piece, alongU)) {
             if (verdict == Verdict::Split) {
                 forceFinal(piece);
-                out.push_back(piece);
+                final(piece);
             }
             continue;
         }

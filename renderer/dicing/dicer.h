@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <vector>
 
 #include "renderer/dicing/grid.h"
@@ -31,13 +32,30 @@ class Dicer {
   public:
     Dicer(const Camera &camera, const DiceSettings &settings, Diagnostics &diagnostics)
         : camera_(camera), settings_(settings), diagnostics_(diagnostics) {}
-    // Splits until every surviving piece can be diced; appends them to `out`.
-    void split(const ViewPrimitive &prim, std::vector<Piece> &out) const;
+    enum class Verdict { Cull, EyeSplit, Split, Dice };
+    // A piece bounded and classified, not split yet.
+    struct Bounded {
+        Piece piece;
+        Verdict verdict = Verdict::Cull;  // Cull: nothing of it can be seen
+        bool visible() const { return verdict != Verdict::Cull; }
+        // Everywhere while it has no raster bound (it reaches the eye plane).
+        Bounds2f rasterBound() const {
+            bool everywhere = verdict == Verdict::EyeSplit || piece.crossesEye;
+            return everywhere ? Bounds2f{Vec2(-1e30f), Vec2(1e30f)} : piece.rasterBound;
+        }
+    };
+    // The whole primitive as one piece: where it can reach before any split is paid for.
+    Bounded root(const ViewPrimitive &prim) const;
+    // Splits depth first until every surviving piece can be diced; appends those to `out`.
+    void split(const Bounded &from, std::vector<Piece> &out) const;
+    // The same, but stops at the pieces still to split that `coarse` accepts. Splitting each of
+    // them in turn gives the pieces, in the order, that split() gives at once.
+    void split(const Bounded &from, const std::function<bool(const Piece &)> &coarse,
+               std::vector<Bounded> &out) const;
     // Positions per key and parameters of one piece's vertices.
     Grid dice(const Piece &piece) const;
 
   private:
-    enum class Verdict { Cull, EyeSplit, Split, Dice };
     Verdict classify(Piece &piece) const;
     bool bound(Piece &piece) const;
     bool inFrustum(const Bounds3f &cameraBox) const;
@@ -54,6 +72,8 @@ class Dicer {
     static bool canSplit(const Piece &piece, bool alongU);
     RibError overBudget(const ViewPrimitive &prim) const;
     void forceFinal(Piece &piece) const;
+    template <typename Final, typename Coarse>
+    void splitDepthFirst(const Bounded &from, Final final, Coarse coarse) const;
 
     const Camera &camera_;
     DiceSettings settings_;

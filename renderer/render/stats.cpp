@@ -64,7 +64,7 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
           << ", \"procedurals_read\": " << f.proceduralsRead
           << ", \"procedurals_unread\": " << f.proceduralsUnread
           << ", \"shapes_reused\": " << f.shapesReused << ", \"pieces_culled\": " << f.piecesCulled
-          << ", \"sample_test_efficiency\": " << eff;
+          << ", \"pieces_clipped\": " << f.piecesClipped << ", \"sample_test_efficiency\": " << eff;
         uint64_t rays = f.rays[0] + f.rays[1] + f.rays[2] + f.rays[3];
         if (rays > 0)
             o << ", \"rays\": {\"camera\": " << f.rays[0] << ", \"shadow\": " << f.rays[1]

@@ -46,6 +46,8 @@ struct FrameStats {
     uint64_t primitives = 0, grids = 0, micropolygons = 0, shadedPoints = 0, samples = 0,
              sampleTests = 0, sampleHits = 0;
     uint64_t piecesCulled = 0;  // (piece, bucket) pairs skipped as hidden before dicing
+    // Pieces that reached past their primitive's binned buckets (an estimated bound fell short).
+    uint64_t piecesClipped = 0;
     int motionPrimitives = 0;
     int shadowMaps = 0;  // automatic shadow maps rendered before the frame
     double shadowMapSeconds = 0;

@@ -21,11 +21,11 @@ using Clock = std::chrono::steady_clock;
 // What a thread's buckets did, summed over threads after the last bucket.
 struct ReyesCounters {
     StageNanos dice, shade, hide;
-    uint64_t grids = 0, micropolygons = 0, shaded = 0, tests = 0, hits = 0, culled = 0;
+    uint64_t grids = 0, micropolygons = 0, shaded = 0, tests = 0, hits = 0, culled = 0, clipped = 0;
     ReyesCounters &operator+=(const ReyesCounters &o) {
         dice += o.dice, shade += o.shade, hide += o.hide;
         grids += o.grids, micropolygons += o.micropolygons, shaded += o.shaded;
-        tests += o.tests, hits += o.hits, culled += o.culled;
+        tests += o.tests, hits += o.hits, culled += o.culled, clipped += o.clipped;
         return *this;
     }
 };
@@ -37,6 +37,46 @@ struct PieceSlot {
     uint64_t bytes = 0;  // the grid's, while it lives
     bool done = false;
     std::atomic<int> buckets{0};
+};
+
+// The buckets [x0, x1] x [y0, y1] (inclusive) that a raster bound reaches; empty when x0 > x1.
+struct BucketSpan {
+    int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
+    int count() const { return x0 > x1 || y0 > y1 ? 0 : (x1 - x0 + 1) * (y1 - y0 + 1); }
+    BucketSpan within(const BucketSpan &o) const {
+        return {std::max(x0, o.x0), std::min(x1, o.x1), std::max(y0, o.y0), std::min(y1, o.y1)};
+    }
+    size_t index(int i, int j) const { return size_t((j - y0) * (x1 - x0 + 1) + i - x0); }
+};
+
+// What one split yields, binned to the buckets of its span: split by the first bucket that
+// needs it and freed after the last, so that pieces live only while buckets in flight need
+// them. A primitive splits into coarse pieces and each coarse piece into pieces to dice.
+template <typename Child, typename ChildSlot>
+struct SplitSlot {
+    BucketSpan span;
+    std::mutex mutex;
+    bool split = false;
+    std::vector<Child> children;
+    std::unique_ptr<ChildSlot[]> slots;
+    // The children each bucket of the span needs, in order: bucket (i, j)'s are binned[start[k]]
+    // to binned[start[k + 1]] for k = span.index(i, j).
+    std::vector<int> start, binned;
+    uint64_t bytes = 0;
+    std::atomic<int> buckets{0};
+
+    template <typename F>
+    void forEachIn(int i, int j, F f) const {
+        const size_t k = span.index(i, j);
+        for (int q = start[k]; q < start[k + 1]; ++q) f(binned[size_t(q)]);
+    }
+};
+using CoarseSlot = SplitSlot<Piece, PieceSlot>;
+using PrimitiveSlot = SplitSlot<Dicer::Bounded, CoarseSlot>;
+
+// A piece that a bucket renders: its primitive, coarse piece and piece, in split order.
+struct PieceRef {
+    int primitive, coarse, piece;
 };
 
 DiceSettings diceSettings(const Options &options, bool depthOnly) {
@@ -57,24 +97,29 @@ class Reyes : public VisibilityMethod {
     explicit Reyes(const FrameContext &frame)
         : frame_(frame),
           dicer_(frame.camera, diceSettings(frame.options, frame.pass.depthOnly),
-                 frame.diagnostics) {
-        // Split every primitive into diceable pieces, in parallel, in primitive order.
+                 frame.diagnostics),
+          budget_(pieceBudget(frame.options)) {
+        // Bound every primitive whole, in parallel, and bin it to the buckets it can reach; it
+        // is split when the first of them comes.
         const auto &prims = frame.primitives;
-        std::vector<std::vector<Piece>> perPrimitive(prims.size());
-        std::atomic<size_t> total{0};
-        size_t budget = pieceBudget(frame.options);
+        const Options &o = frame.options;
+        PixelRect crop = frame.camera.crop;
+        bucketsX_ = (crop.width() + o.bucketX - 1) / o.bucketX;
+        bucketsY_ = (crop.height() + o.bucketY - 1) / o.bucketY;
+        prims_.reset(new PrimitiveSlot[prims.size()]);
+        roots_.resize(prims.size());
         tbb::parallel_for(size_t(0), prims.size(), [&](size_t i) {
             auto t0 = Clock::now();
-            dicer_.split(prims[i], perPrimitive[i]);
+            roots_[i] = dicer_.root(prims[i]);
+            if (roots_[i].visible()) prims_[i].span = span(grown(roots_[i].rasterBound()));
+            prims_[i].buckets = prims_[i].span.count();
             counters_.local().dice.add(t0, Clock::now());
-            if ((total += perPrimitive[i].size()) > budget)
-                throw RibError(prims[i].primitive->where,
-                               "the frame dices into more than " + std::to_string(budget) +
-                                   " grids, over what the memory limit allows (Option "
-                                   "\"limits\" \"memory\")");
         });
-        for (auto &v : perPrimitive) pieces_.insert(pieces_.end(), v.begin(), v.end());
-        bin();
+        bucketPrims_.assign(size_t(bucketsX_) * bucketsY_, {});
+        for (size_t p = 0; p < prims.size(); ++p)
+            forEachBucket(prims_[p].span, [&](int i, int j) {
+                bucketPrims_[size_t(j) * bucketsX_ + i].push_back(int(p));
+            });
     }
 
     void renderBucket(const Bucket &bucket, BucketSampler &sampler) override {
@@ -88,8 +133,9 @@ class Reyes : public VisibilityMethod {
         // with adaptive sampling (a later batch's samples could see past that depth) nor for
         // depth filters that need more than the nearest surface.
         const bool cull = !sampler.adaptive() && frame_.hiding.depthFilter == DepthFilter::Min;
-        for (int p : bucketPieces_[bucket.index]) {
-            if (cull && hidden(pieces_[p], hider)) {
+        for (PieceRef p : gather(bucket.index, count)) {
+            const Piece &piece = this->piece(p);
+            if (cull && hidden(piece, hider)) {
                 ++count.culled;
                 release(p);
                 continue;
@@ -98,8 +144,14 @@ class Reyes : public VisibilityMethod {
             auto t0 = Clock::now();
             if (grid) hider.insert(grid->micro());
             count.hide.add(t0, Clock::now());
-            if (grid && sampler.adaptive()) kept.emplace_back(grid, pieces_[p].rasterBound);
+            if (grid && sampler.adaptive()) kept.emplace_back(grid, piece.rasterBound);
             release(p);
+        }
+        const int bi = bucket.index % bucketsX_, bj = bucket.index / bucketsX_;
+        for (int prim : bucketPrims_[size_t(bucket.index)]) {
+            PrimitiveSlot &slot = prims_[prim];
+            slot.forEachIn(bi, bj, [&](int c) { release(slot.slots[c]); });
+            release(slot);
         }
         // (At its largest, once every grid is in; it goes with the bucket.)
         const uint64_t hiderBytes = hider.bytes();
@@ -128,11 +180,12 @@ class Reyes : public VisibilityMethod {
         stats.sampleTests += c.tests;
         stats.sampleHits += c.hits;
         stats.piecesCulled += c.culled;
+        stats.piecesClipped += c.clipped;
         stats.memory.grids = std::max(stats.memory.grids, gridMemory_.peak());
         stats.memory.hiders = std::max(stats.memory.hiders, hiderMemory_.peak());
-        size_t pieces =
-            heapBytes(pieces_) + heapBytes(bucketPieces_) + pieces_.size() * sizeof(PieceSlot);
-        stats.memory.pieces = std::max(stats.memory.pieces, uint64_t(pieces));
+        uint64_t bins = heapBytes(bucketPrims_) + heapBytes(roots_) +
+                        frame_.primitives.size() * sizeof(PrimitiveSlot);
+        stats.memory.pieces = std::max(stats.memory.pieces, bins + pieceMemory_.peak());
     }
 
   private:
@@ -144,12 +197,12 @@ class Reyes : public VisibilityMethod {
         return !std::isinf(depth) && piece.minZ > depth * (1 + 1e-5f) + 1e-6f;
     }
     // Piece p's grid: diced and shaded by the first bucket that asks (which counts it).
-    std::shared_ptr<ShadedGrid> shaded(int p, ReyesCounters &count) {
-        PieceSlot &slot = slots_[p];
+    std::shared_ptr<ShadedGrid> shaded(PieceRef p, ReyesCounters &count) {
+        PieceSlot &slot = pieceSlot(p);
         std::lock_guard lock(slot.mutex);
         if (!slot.done) {
             auto t0 = Clock::now();
-            Grid diced = dicer_.dice(pieces_[p]);
+            Grid diced = dicer_.dice(piece(p));
             auto t1 = Clock::now();
             slot.grid =
                 std::make_shared<ShadedGrid>(shadeGrid(diced, frame_.camera, frame_.shading));
@@ -168,8 +221,8 @@ class Reyes : public VisibilityMethod {
         return slot.grid;
     }
     // The bucket is done with piece p: its grid goes after its last bucket.
-    void release(int p) {
-        PieceSlot &slot = slots_[p];
+    void release(PieceRef p) {
+        PieceSlot &slot = pieceSlot(p);
         if (--slot.buckets == 0) {
             std::lock_guard lock(slot.mutex);
             slot.grid.reset();
@@ -201,48 +254,136 @@ class Reyes : public VisibilityMethod {
         return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
     }
 
-    // Bins pieces to the buckets whose samples they can touch.
-    void bin() {
+    const Piece &piece(PieceRef p) const {
+        return prims_[p.primitive].slots[p.coarse].children[size_t(p.piece)];
+    }
+    PieceSlot &pieceSlot(PieceRef p) { return prims_[p.primitive].slots[p.coarse].slots[p.piece]; }
+
+    // The pieces bucket b renders, in the order an eager split of every primitive would give,
+    // nearest first. Splits what no bucket has needed yet.
+    std::vector<PieceRef> gather(int b, ReyesCounters &count) {
+        const int bi = b % bucketsX_, bj = b / bucketsX_;
+        std::vector<PieceRef> refs;
+        for (int prim : bucketPrims_[size_t(b)]) {
+            PrimitiveSlot &slot = prims_[prim];
+            split(slot, count, [&](std::vector<Dicer::Bounded> &coarse) {
+                // Coarse pieces of about two buckets square: their pieces live for a few buckets.
+                const Vec2 most(2.0f * frame_.options.bucketX, 2.0f * frame_.options.bucketY);
+                auto small = [&](const Piece &p) {
+                    Vec2 size = p.rasterBound.hi - p.rasterBound.lo;
+                    return size.x <= most.x && size.y <= most.y;
+                };
+                dicer_.split(roots_[size_t(prim)], small, coarse);
+            });
+            slot.forEachIn(bi, bj, [&](int c) {
+                split(slot.slots[c], count, [&](std::vector<Piece> &pieces) {
+                    dicer_.split(slot.children[size_t(c)], pieces);
+                    if ((piecesSplit_ += pieces.size()) > budget_)
+                        throw RibError(roots_[size_t(prim)].piece.primitive->primitive->where,
+                                       "the frame dices into more than " + std::to_string(budget_) +
+                                           " grids, over what the memory limit allows (Option "
+                                           "\"limits\" \"memory\")");
+                });
+                slot.slots[c].forEachIn(bi, bj, [&](int k) { refs.push_back({prim, c, k}); });
+            });
+        }
+        // Nearest first, so that occlusion culling finds the occluders before what they hide
+        // (ties in split order: the same on any thread count).
+        if (frame_.hiding.depthFilter == DepthFilter::Min)
+            std::stable_sort(refs.begin(), refs.end(),
+                             [&](PieceRef a, PieceRef c) { return piece(a).minZ < piece(c).minZ; });
+        return refs;
+    }
+    static Bounds2f rasterBound(const Piece &piece) { return piece.rasterBound; }
+    static Bounds2f rasterBound(const Dicer::Bounded &coarse) {
+        return grown(coarse.rasterBound());
+    }
+    // The slot split once, by `make`; each child binned within the slot's buckets.
+    template <typename Child, typename ChildSlot, typename Make>
+    void split(SplitSlot<Child, ChildSlot> &slot, ReyesCounters &count, Make make) {
+        std::lock_guard lock(slot.mutex);
+        if (slot.split) return;
+        auto t0 = Clock::now();
+        make(slot.children);
+        slot.children.shrink_to_fit();
+        // Binned as each child's bound says, within the slot's buckets: a child that reaches
+        // past them (an estimated bound fell short) is counted.
+        const size_t n = slot.children.size();
+        std::vector<BucketSpan> spans(n);
+        slot.slots.reset(new ChildSlot[n]);
+        slot.start.assign(size_t(slot.span.count()) + 1, 0);
+        for (size_t k = 0; k < n; ++k) {
+            BucketSpan whole = span(rasterBound(slot.children[k]));
+            spans[k] = whole.within(slot.span);
+            if (spans[k].count() < whole.count()) ++count.clipped;
+            slot.slots[k].buckets = spans[k].count();
+            if constexpr (requires { slot.slots[k].span; }) slot.slots[k].span = spans[k];
+            forEachBucket(spans[k], [&](int i, int j) { ++slot.start[slot.span.index(i, j) + 1]; });
+        }
+        for (size_t k = 1; k < slot.start.size(); ++k) slot.start[k] += slot.start[k - 1];
+        slot.binned.resize(size_t(slot.start.back()));
+        std::vector<int> fill(slot.start.begin(), slot.start.end() - 1);
+        for (size_t k = 0; k < n; ++k)
+            forEachBucket(spans[k], [&](int i, int j) {
+                slot.binned[fill[slot.span.index(i, j)]++] = int(k);
+            });
+        slot.bytes = heapBytes(slot.children) + heapBytes(slot.start) + heapBytes(slot.binned) +
+                     n * sizeof(ChildSlot);
+        pieceMemory_.add(slot.bytes);
+        slot.split = true;
+        count.dice.add(t0, Clock::now());
+    }
+    // A bucket is done with the slot: what it split into goes after its last bucket.
+    template <typename Child, typename ChildSlot>
+    void release(SplitSlot<Child, ChildSlot> &slot) {
+        if (--slot.buckets > 0) return;
+        std::lock_guard lock(slot.mutex);
+        slot.children = {};
+        slot.slots.reset();
+        slot.start = {};
+        slot.binned = {};
+        pieceMemory_.remove(slot.bytes);
+        slot.bytes = 0;
+    }
+    // A root's raster bound, grown by a sixteenth of its size and a pixel: it is sampled at a
+    // coarser spacing than its pieces' bounds, which can reach a little past it.
+    static Bounds2f grown(Bounds2f r) {
+        Vec2 pad = (r.hi - r.lo) * (1.0f / 16) + Vec2(1.0f);
+        return {r.lo - pad, r.hi + pad};
+    }
+    template <typename F>
+    static void forEachBucket(const BucketSpan &b, F f) {
+        for (int j = b.y0; j <= b.y1; ++j)
+            for (int i = b.x0; i <= b.x1; ++i) f(i, j);
+    }
+    // The buckets whose samples a raster bound can touch (grown by the filter's margin).
+    BucketSpan span(Bounds2f r) const {
         const Options &o = frame_.options;
         PixelRect crop = frame_.camera.crop;
         int bw = o.bucketX, bh = o.bucketY;
-        int bx = (crop.width() + bw - 1) / bw, by = (crop.height() + bh - 1) / bh;
-        bucketPieces_.assign(size_t(bx) * by, {});
-        slots_.reset(new PieceSlot[pieces_.size()]);
         const PixelRect grow = frame_.film.sampleRect({0, 0, 0, 0});  // the filter margin only
-        for (size_t p = 0; p < pieces_.size(); ++p) {
-            // Clamped first: a piece that passes behind the eye has an unbounded raster bound.
-            Bounds2f r = pieces_[p].rasterBound;
-            r.lo = glm::clamp(r.lo, Vec2(-1e8f), Vec2(1e8f));
-            r.hi = glm::clamp(r.hi, Vec2(-1e8f), Vec2(1e8f));
-            int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0,
-                x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
-            int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0,
-                y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
-            int cx0 = std::max(0, x0 / bw - (x0 < 0)), cx1 = std::min(bx - 1, x1 / bw);
-            int cy0 = std::max(0, y0 / bh - (y0 < 0)), cy1 = std::min(by - 1, y1 / bh);
-            if (x1 < 0 || y1 < 0) continue;
-            for (int j = std::max(cy0, 0); j <= cy1; ++j)
-                for (int i = std::max(cx0, 0); i <= cx1; ++i) {
-                    bucketPieces_[size_t(j) * bx + i].push_back(int(p));
-                    ++slots_[p].buckets;
-                }
-        }
-        // Nearest first, so that occlusion culling finds the occluders before what they hide
-        // (ties in piece order: the same on any thread count).
-        if (frame_.hiding.depthFilter == DepthFilter::Min)
-            for (std::vector<int> &list : bucketPieces_)
-                std::stable_sort(list.begin(), list.end(),
-                                 [&](int a, int b) { return pieces_[a].minZ < pieces_[b].minZ; });
+        // Clamped first: a piece that passes behind the eye has an unbounded raster bound.
+        r.lo = glm::clamp(r.lo, Vec2(-1e8f), Vec2(1e8f));
+        r.hi = glm::clamp(r.hi, Vec2(-1e8f), Vec2(1e8f));
+        int x0 = int(std::floor(r.lo.x)) + grow.x0 - crop.x0,
+            x1 = int(std::floor(r.hi.x)) + grow.x1 - crop.x0;
+        int y0 = int(std::floor(r.lo.y)) + grow.y0 - crop.y0,
+            y1 = int(std::floor(r.hi.y)) + grow.y1 - crop.y0;
+        if (x1 < 0 || y1 < 0) return {};
+        return {std::max(0, x0 / bw - (x0 < 0)), std::min(bucketsX_ - 1, x1 / bw),
+                std::max(0, y0 / bh - (y0 < 0)), std::min(bucketsY_ - 1, y1 / bh)};
     }
 
     const FrameContext &frame_;
     Dicer dicer_;
-    std::vector<Piece> pieces_;
-    std::vector<std::vector<int>> bucketPieces_;
-    std::unique_ptr<PieceSlot[]> slots_;
+    size_t budget_;
+    int bucketsX_ = 0, bucketsY_ = 0;
+    std::vector<Dicer::Bounded> roots_;  // per primitive, bounded whole
+    std::unique_ptr<PrimitiveSlot[]> prims_;
+    std::vector<std::vector<int>> bucketPrims_;  // per bucket, the primitives it reaches
+    std::atomic<size_t> piecesSplit_{0};
     PerThread<ReyesCounters> counters_;
-    MemoryGauge gridMemory_, hiderMemory_;
+    MemoryGauge gridMemory_, hiderMemory_, pieceMemory_;
 };
 
 }  // namespace
