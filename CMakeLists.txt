@@ -11,6 +11,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # Shared edges must evaluate bit-identically from both sides: no contraction into FMAs.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
+# x86-64-v2 by default (SSE4.1 and 4.2: every x86-64 CPU since about 2009), for floor and ceil
+# in one instruction. Images do not change: no FMA (that is v3), and contraction is off.
+set(PENUMBRA_ARCH "x86-64-v2" CACHE STRING "-march= for x86-64 builds ('' for the compiler's default)")
+if(PENUMBRA_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  include(CheckCXXCompilerFlag)
+  string(MAKE_C_IDENTIFIER "PENUMBRA_HAS_${PENUMBRA_ARCH}" has_arch)
+  check_cxx_compiler_flag(-march=${PENUMBRA_ARCH} ${has_arch})
+  if(${has_arch})
+    add_compile_options(-march=${PENUMBRA_ARCH})
+  else()
+    message(WARNING "the compiler does not take -march=${PENUMBRA_ARCH}: the default is used")
+  endif()
+endif()
+
 # -DPENUMBRA_SANITIZE=address,undefined builds everything with those sanitizers; any report fails.
 set(PENUMBRA_SANITIZE "" CACHE STRING "Sanitizers to build with (e.g. address,undefined)")
 if(PENUMBRA_SANITIZE)

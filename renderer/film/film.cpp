@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace penumbra {
 
 Film::Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout)
@@ -34,24 +38,46 @@ void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRec
         int py0 = std::max(pixels.y0, int(std::ceil(sy - ry - 0.5f)));
         int py1 = std::min(pixels.y1 - 1, int(std::floor(sy + ry - 0.5f)));
         if (px0 > px1 || py0 > py1) continue;
-        const float *c = &R.color[3 * s];
-        const float a = R.alpha[s], z = R.depth[s];
+        const int nx = px1 - px0 + 1, ny = py1 - py0 + 1;
+        const float ca[4] = {R.color[3 * s], R.color[3 * s + 1], R.color[3 * s + 2], R.alpha[s]};
+#if defined(__SSE2__)
+        const __m128 cv = _mm_loadu_ps(ca);
+#endif
+        const float z = R.depth[s];
         const float *aov = R.values.data() + s * size_t(A);
         const float scale = weights ? weights[s] : 1.0f;
-        for (int py = py0; py <= py1; ++py)
-            for (int px = px0; px <= px1; ++px) {
-                float w = scale * filter_.weight(sx - (px + 0.5f), sy - (py + 0.5f));
+        const bool hasDepth = !std::isinf(z);
+        // A separable filter's factors once per column and row: weight(x, y) = wx * wy.
+        float wx[FilterTable::MaxTaps], wy[FilterTable::MaxTaps];
+        const bool separable =
+            filter_.separable() && nx <= FilterTable::MaxTaps && ny <= FilterTable::MaxTaps;
+        if (separable) {
+            for (int i = 0; i < nx; ++i) wx[i] = filter_.weightX(sx - (px0 + i + 0.5f));
+            for (int j = 0; j < ny; ++j) wy[j] = filter_.weightY(sy - (py0 + j + 0.5f));
+        }
+        const size_t first = size_t(py0 - pixels.y0) * W + size_t(px0 - pixels.x0);
+        float *row = &sum[first * F], *ws = &wsum[first], *zs = &zsum[first], *zn = &zw[first];
+        for (int j = 0; j < ny; ++j, row += size_t(W) * F, ws += W, zs += W, zn += W) {
+            float *out = row;
+            for (int i = 0; i < nx; ++i, out += F) {
+                float w = scale * (separable ? wx[i] * wy[j]
+                                             : filter_.weight(sx - (px0 + i + 0.5f),
+                                                              sy - (py0 + j + 0.5f)));
                 if (w == 0) continue;
-                size_t p = size_t(py - pixels.y0) * W + (px - pixels.x0);
-                float *out = &sum[p * F];
-                out[0] += w * c[0], out[1] += w * c[1], out[2] += w * c[2], out[3] += w * a;
-                for (int i = 0; i < A; ++i) out[5 + i] += w * aov[i];
-                wsum[p] += w;
-                if (!std::isinf(z)) {
-                    zsum[p] += w * z;
-                    zw[p] += w;
+#if defined(__SSE2__)
+                // (The same products and sums as the scalar loop, four lanes at once.)
+                _mm_storeu_ps(out, _mm_add_ps(_mm_loadu_ps(out), _mm_mul_ps(_mm_set1_ps(w), cv)));
+#else
+                for (int k = 0; k < 4; ++k) out[k] += w * ca[k];
+#endif
+                for (int k = 0; k < A; ++k) out[5 + k] += w * aov[k];
+                ws[i] += w;
+                if (hasDepth) {
+                    zs[i] += w * z;
+                    zn[i] += w;
                 }
             }
+        }
     }
     if (!deep_.empty()) {
         // Each sample once, by the bucket that owns its pixel (margins belong to neighbours).

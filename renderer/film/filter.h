@@ -24,6 +24,17 @@ class FilterTable {
         if (separable_) return tableX_[int(fx)] * tableY_[int(fy)];
         return table_[int(fy) * Size + int(fx)];
     }
+    // A separable filter's factors: weight(dx, dy) == weightX(dx) * weightY(dy), to the bit.
+    bool separable() const { return separable_; }
+    float weightX(float dx) const {
+        float fx = (dx + rx_) * scaleX_;
+        return fx >= 0 && fx < Size ? tableX_[int(fx)] : 0;
+    }
+    float weightY(float dy) const {
+        float fy = (dy + ry_) * scaleY_;
+        return fy >= 0 && fy < Size ? tableY_[int(fy)] : 0;
+    }
+    static constexpr int MaxTaps = 16;  // pixels per row the factors are kept for
 
   private:
     static constexpr int Size = 64;
