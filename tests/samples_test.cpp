@@ -4,6 +4,7 @@
 
 #include "renderer/sampling/samples.h"
 #include "renderer/sampling/sobol.h"
+#include "renderer/util/random.h"
 
 using namespace penumbra;
 
@@ -166,4 +167,30 @@ TEST_CASE("Sobol batches refine the strata: four batches of 4x4 hold one sample 
             CHECK(cells.size() == 64);
             CHECK(times.size() == 64);
         }
+}
+
+TEST_CASE("a frame without motion or lens draws no times or lens positions, and the same jitter") {
+    // Skipping a draw leaves the generator where drawing it would have.
+    Rng a(7), b(7);
+    for (int i = 0; i < 5; ++i) a.next();
+    b.skip(5);
+    CHECK(a.next() == b.next());
+    // Image positions match those of the frame with both effects, sample for sample (that
+    // frame stores samples by time stratum: imageOrder finds each image stratum's).
+    for (int n : {3, 4}) {
+        INFO(n << "x" << n);
+        SampleSet still = make(SamplerKind::Stratified, n, false, false),
+                  both = make(SamplerKind::Stratified, n, true, true),
+                  lensOnly = make(SamplerKind::Stratified, n, false, true);
+        REQUIRE(still.size() == both.size());
+        int differ = 0;
+        for (size_t p = 0; p < still.size() / still.perPixel; ++p)
+            for (int c = 0; c < still.perPixel; ++c) {
+                size_t i = p * still.perPixel + c, m = p * still.perPixel + both.imageOrder[i];
+                differ += still.x[i] != both.x[m] || still.y[i] != both.y[m];
+                differ += still.x[i] != lensOnly.x[i] || lensOnly.lensU[i] != both.lensU[m];
+                differ += still.time[i] != 0 || still.lensU[i] != 0 || still.lensV[i] != 0;
+            }
+        CHECK(differ == 0);
+    }
 }

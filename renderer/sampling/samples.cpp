@@ -137,25 +137,45 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                 }
             } else {
                 // Time and lens strata of image stratum i, from permutations of their own.
+                // A frame without motion (or without a lens) skips the draws for times (lens
+                // positions) instead of making them: it pays for neither, and the image jitter
+                // is the same draws as in a frame that has them.
+                const int skipped = s.jitter ? 1 : 0;
                 std::iota(timeStratum.begin(), timeStratum.end(), 0);
                 std::iota(lensStratum.begin(), lensStratum.end(), 0);
                 for (int i = N - 1; i > 0; --i) {
-                    std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
-                    std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+                    if (s.motion)
+                        std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
+                    else
+                        rng.skip(1);
+                    if (s.lens)
+                        std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+                    else
+                        rng.skip(1);
                 }
                 // (Lens strata stay shuffled: a dyadic pattern there would tie them to the
                 // time strata, and defocus alone was measured noisier with it.)
-                if (dyadic) dyadicStrata(s.nx, bayer, rng, timeStratum);
+                if (dyadic && s.motion)
+                    dyadicStrata(s.nx, bayer, rng, timeStratum);
+                else if (dyadic)
+                    rng.skip(2);
                 for (int i = 0; i < N; ++i) {
                     int sx = i % s.nx, sy = i / s.nx;
                     imageCell[i] = i;
                     image[i] = Vec2((sx + jitter()) / s.nx, (sy + jitter()) / s.ny);
-                    times[i] = (timeStratum[i] + jitter()) / N;
-                    int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
-                    lens[i] = Vec2((lx + jitter()) / s.nx, (ly + jitter()) / s.ny);
+                    if (s.motion)
+                        times[i] = (timeStratum[i] + jitter()) / N;
+                    else
+                        rng.skip(skipped);
+                    if (s.lens) {
+                        int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
+                        lens[i] = Vec2((lx + jitter()) / s.nx, (ly + jitter()) / s.ny);
+                    } else {
+                        rng.skip(2 * skipped);
+                    }
                 }
             }
-            if (s.tiledTime && N == 1) {
+            if (s.tiledTime && N == 1 && s.motion) {
                 static constexpr int bayer[16] = {0, 8,  2, 10, 12, 4, 14, 6,
                                                   3, 11, 1, 9,  15, 7, 13, 5};
                 times[0] = (bayer[(py & 3) * 4 + (px & 3)] + jitter()) / 16;

@@ -45,7 +45,7 @@ class Rng {
     }
     uint32_t next() {
         uint64_t old = state_;
-        state_ = old * 6364136223846793005ULL + inc_;
+        state_ = old * Multiplier + inc_;
         uint32_t xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
         uint32_t rot = uint32_t(old >> 59u);
         return (xorshifted >> rot) | (xorshifted << ((-rot) & 31));
@@ -53,8 +53,13 @@ class Rng {
     // Uniform in [0, 1).
     float uniform() { return float(next() >> 8) * 0x1p-24f; }
     uint32_t below(uint32_t n) { return uint32_t((uint64_t(next()) * n) >> 32); }
+    // Past n draws without making them: the draws after come out as if they had been made.
+    void skip(int n) {
+        for (; n > 0; --n) state_ = state_ * Multiplier + inc_;
+    }
 
   private:
+    static constexpr uint64_t Multiplier = 6364136223846793005ULL;
     uint64_t state_, inc_;
 };
 
