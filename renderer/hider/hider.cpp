@@ -1,6 +1,7 @@
 #include "renderer/hider/hider.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "renderer/hider/composite.h"
@@ -394,6 +395,19 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         // cannot skip, then test them SampleLanes at a time (in the same order: each sample
         // once, so the order of their hits changes nothing).
         const int nx = S.nx, ny = S.ny;
+        // A row of 4 strata is one batch when samples are stored in image order: the bound and
+        // early-z tests of the scalar path, lane by lane, and the lanes kept in order.
+        const bool rowBatches = !S.timeOrdered && nx == int(SampleLanes);
+        const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y), nearest(zmin);
+        auto gatherRow = [&](size_t row, int sx0, int sx1) {
+            FloatBatch x = FloatBatch::load_unaligned(&S.x[row]),
+                       y = FloatBatch::load_unaligned(&S.y[row]);
+            auto keep = (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
+            if (earlyZ) keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[row]));
+            unsigned lanes = laneMask(keep) & ((2u << sx1) - 1) & ~((1u << sx0) - 1);
+            for (; lanes; lanes &= lanes - 1)
+                todo.push_back(uint32_t(row + unsigned(std::countr_zero(lanes))));
+        };
         for (int py = y0; py <= y1; ++py) {
             int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
             int sy1 = std::clamp(int((box.hi.y - py) * ny), 0, ny - 1);
@@ -402,6 +416,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 int sx1 = std::clamp(int((box.hi.x - px) * nx), 0, nx - 1);
                 if (!S.isActive(S.pixelIndex(px, py))) continue;
                 size_t base = S.pixelIndex(px, py) * N;
+                if (rowBatches) {
+                    for (int sy = sy0; sy <= sy1; ++sy) gatherRow(base + size_t(sy) * nx, sx0, sx1);
+                    continue;
+                }
                 for (int sy = sy0; sy <= sy1; ++sy)
                     for (int sx = sx0; sx <= sx1; ++sx) {
                         size_t stratum = base + sy * nx + sx;
