@@ -304,6 +304,7 @@ class Reyes : public VisibilityMethod {
         std::lock_guard lock(slot.mutex);
         if (slot.split) return;
         auto t0 = Clock::now();
+        slot.children.clear();  // (what a split that threw left)
         make(slot.children);
         slot.children.shrink_to_fit();
         // Binned as each child's bound says, within the slot's buckets: a child that reaches
