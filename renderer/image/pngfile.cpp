@@ -51,8 +51,6 @@ bool readInfo(FILE *file, png_uint_32 *width, png_uint_32 *height, int *channels
         return false;
     }
     png_init_io(png, file);
-    // zlib level 3 with adaptive filters: half the time of the default 6, 13% larger files.
-    png_set_compression_level(png, 3);
     png_read_info(png, info);
     *width = png_get_image_width(png, info);
     *height = png_get_image_height(png, info);
