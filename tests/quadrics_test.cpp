@@ -104,3 +104,43 @@ TEST_CASE("bicubic Bezier patch interpolates its corners and the bilinear patch 
     bl->evaluate(1, &mid, &m, nullptr, nullptr);
     CHECK(m == Vec3(1, 1, 0.5f));
 }
+
+TEST_CASE("a bicubic patch evaluates a point alike in a batch or alone, as the RI sum defines") {
+    // Uneven control points and two different bases, so every weight and product matters.
+    Vec3 cp[16];
+    for (int k = 0; k < 16; ++k)
+        cp[k] = Vec3(k % 4 + 0.1f * k, k / 4 - 0.03f * k * k, std::sin(0.7f * k));
+    const Basis ub = Basis::catmullRom(), vb = Basis::bspline();
+    auto patch = makeBicubicPatch(cp, ub, vb);
+    // Eleven points: batches of the SIMD width and a tail, whatever that width is.
+    std::vector<Vec2> uv;
+    for (int i = 0; i < 11; ++i) uv.push_back(Vec2(i / 10.0f, std::fmod(0.37f * i, 1.0f)));
+    const int n = int(uv.size());
+    std::vector<Vec3> P(n), du(n), dv(n);
+    patch->evaluate(n, uv.data(), P.data(), du.data(), dv.data());
+    for (int i = 0; i < n; ++i) {
+        Vec3 p1, du1, dv1;
+        patch->evaluate(1, &uv[i], &p1, &du1, &dv1);
+        CHECK(P[i] == p1);
+        CHECK(du[i] == du1);
+        CHECK(dv[i] == dv1);
+        // The definition: sum over control points of wv[j] wu[k] P[j][k], in that order.
+        float wu[4], dwu[4], wv[4], dwv[4];
+        ub.weights(uv[i].x, wu, dwu);
+        vb.weights(uv[i].y, wv, dwv);
+        Vec3 p(0.0f), a(0.0f), b(0.0f);
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 4; ++k) {
+                p += wv[j] * wu[k] * cp[j * 4 + k];
+                a += wv[j] * dwu[k] * cp[j * 4 + k];
+                b += dwv[j] * wu[k] * cp[j * 4 + k];
+            }
+        CHECK(P[i] == p);
+        CHECK(du[i] == a);
+        CHECK(dv[i] == b);
+    }
+    // Positions alone (no derivatives asked for) are the same positions.
+    std::vector<Vec3> Q(n);
+    patch->evaluate(n, uv.data(), Q.data(), nullptr, nullptr);
+    CHECK(Q == P);
+}

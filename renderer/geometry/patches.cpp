@@ -1,4 +1,6 @@
 // Bilinear and bicubic patches; PatchMesh and polygons are cut into these at creation.
+#include <xsimd/xsimd.hpp>
+
 #include "renderer/geometry/shape.h"
 #include "renderer/scene/attributes.h"
 #include "renderer/util/random.h"
@@ -41,21 +43,27 @@ class BicubicPatch : public Shape {
         return hashFloats(ub_.m, 16, hashFloats(vb_.m, 16, hashFloats(&p_[0].x, 48, 0xb3)));
     }
     void evaluate(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const override {
-        for (int i = 0; i < n; ++i) {
-            float wu[4], dwu[4], wv[4], dwv[4];
-            ub_.weights(uv[i].x, wu, dwu);
-            vb_.weights(uv[i].y, wv, dwv);
-            Vec3 p(0.0f), du(0.0f), dv(0.0f);
-            for (int j = 0; j < 4; ++j)
-                for (int k = 0; k < 4; ++k) {
-                    const Vec3 &c = p_[j * 4 + k];
-                    p += wv[j] * wu[k] * c;
-                    du += wv[j] * dwu[k] * c;
-                    dv += dwv[j] * wu[k] * c;
-                }
-            P[i] = p;
-            if (dPdu) dPdu[i] = du;
-            if (dPdv) dPdv[i] = dv;
+        // Points a batch at a time, then the rest one by one: the same products and sums in
+        // the same order per lane, so a point does not depend on its batch.
+        constexpr int L = FloatBatch::size;
+        int i = 0;
+        for (; i + L <= n; i += L) {
+            alignas(xsimd::default_arch::alignment()) float u[L], v[L];
+            for (int l = 0; l < L; ++l) u[l] = uv[i + l].x, v[l] = uv[i + l].y;
+            alignas(xsimd::default_arch::alignment()) float out[9][L];
+            evaluateAt(FloatBatch::load_aligned(u), FloatBatch::load_aligned(v), out);
+            for (int l = 0; l < L; ++l) {
+                P[i + l] = Vec3(out[0][l], out[1][l], out[2][l]);
+                if (dPdu) dPdu[i + l] = Vec3(out[3][l], out[4][l], out[5][l]);
+                if (dPdv) dPdv[i + l] = Vec3(out[6][l], out[7][l], out[8][l]);
+            }
+        }
+        for (; i < n; ++i) {
+            float out[9][1];
+            evaluateAt(uv[i].x, uv[i].y, out);
+            P[i] = Vec3(out[0][0], out[1][0], out[2][0]);
+            if (dPdu) dPdu[i] = Vec3(out[3][0], out[4][0], out[5][0]);
+            if (dPdv) dPdv[i] = Vec3(out[6][0], out[7][0], out[8][0]);
         }
     }
     void interpolateVertex(const Primvar &var, int n, const Vec2 *uv, float *out) const override {
@@ -76,6 +84,37 @@ class BicubicPatch : public Shape {
     }
 
   private:
+    using FloatBatch = xsimd::batch<float>;
+    // P, dP/du and dP/dv at (u, v), component by component (F: float or a batch of floats).
+    template <typename F, int L>
+    void evaluateAt(F u, F v, float (&out)[9][L]) const {
+        F wu[4], dwu[4], wv[4], dwv[4];
+        ub_.weights(u, wu, dwu);
+        vb_.weights(v, wv, dwv);
+        F p[3] = {F(0.0f), F(0.0f), F(0.0f)}, du[3] = {p[0], p[0], p[0]},
+          dv[3] = {p[0], p[0], p[0]};
+        for (int j = 0; j < 4; ++j)
+            for (int k = 0; k < 4; ++k) {
+                const Vec3 &c = p_[j * 4 + k];
+                const F a = wv[j] * wu[k], b = wv[j] * dwu[k], d = dwv[j] * wu[k];
+                for (int x = 0; x < 3; ++x) {
+                    p[x] += a * c[x];
+                    du[x] += b * c[x];
+                    dv[x] += d * c[x];
+                }
+            }
+        for (int x = 0; x < 3; ++x) {
+            store(p[x], out[x]);
+            store(du[x], out[3 + x]);
+            store(dv[x], out[6 + x]);
+        }
+    }
+    static void store(float f, float (&out)[1]) { out[0] = f; }
+    template <int L>
+    static void store(FloatBatch f, float (&out)[L]) {
+        f.store_aligned(out);
+    }
+
     Vec3 p_[16];
     Basis ub_, vb_;
 };

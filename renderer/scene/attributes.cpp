@@ -11,17 +11,6 @@ static Basis makeBasis(std::initializer_list<float> v, int step) {
     return b;
 }
 
-void Basis::weights(float t, float w[4], float dw[4]) const {
-    float T[4] = {t * t * t, t * t, t, 1}, dT[4] = {3 * t * t, 2 * t, 1, 0};
-    for (int k = 0; k < 4; ++k) {
-        w[k] = dw[k] = 0;
-        for (int r = 0; r < 4; ++r) {
-            w[k] += T[r] * m[r * 4 + k];
-            dw[k] += dT[r] * m[r * 4 + k];
-        }
-    }
-}
-
 Basis Basis::bezier() { return makeBasis({-1, 3, -3, 1, 3, -6, 3, 0, -3, 3, 0, 0, 1, 0, 0, 0}, 3); }
 Basis Basis::bspline() {
     const float s = 1.0f / 6;

@@ -22,8 +22,20 @@ enum class LightShadows { None, Automatic, Rays };
 struct Basis {
     float m[16];  // row-major, as RIB gives it: weights are [u^3 u^2 u 1] * M
     int step = 3;
-    // Weights [t^3 t^2 t 1] * M of the four control points at t, and their derivatives.
-    void weights(float t, float w[4], float dw[4]) const;
+    // Weights [t^3 t^2 t 1] * M of the four control points at t, and their derivatives; F is
+    // float or a SIMD batch of floats, which computes each lane exactly as float does.
+    template <typename F>
+    void weights(F t, F w[4], F dw[4]) const {
+        const F T[4] = {t * t * t, t * t, t, F(1.0f)};
+        const F dT[4] = {3.0f * t * t, 2.0f * t, F(1.0f), F(0.0f)};
+        for (int k = 0; k < 4; ++k) {
+            w[k] = dw[k] = F(0.0f);
+            for (int r = 0; r < 4; ++r) {
+                w[k] += T[r] * m[r * 4 + k];
+                dw[k] += dT[r] * m[r * 4 + k];
+            }
+        }
+    }
     static Basis bezier();
     static Basis bspline();
     static Basis catmullRom();
