@@ -23,14 +23,16 @@ PixelRect Film::sampleRect(const PixelRect &p) const {
 
 void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRect &pixels,
                       const float *weights) {
-    const int F = floatsPerPixel();
+    const int F = floatsPerPixel(), A = layout_.aovFloats;
     const int W = pixels.width(), H = pixels.height();
+    // Each pixel sums r g b a, then its weight, weighted depth and depth weight (and a spare),
+    // then its output variables: the first eight floats take two four-lane adds per splat.
+    constexpr int Sums = 8;
+    const int P = Sums + A;
     // Splat every sample into the bucket's pixels whose filter reaches it; each pixel sums its
     // samples in the same order whatever the thread, so images do not depend on threads.
-    std::vector<float> sum(size_t(W) * H * F, 0.0f), wsum(size_t(W) * H, 0.0f),
-        zsum(size_t(W) * H, 0.0f), zw(size_t(W) * H, 0.0f);
+    std::vector<float> acc(size_t(W) * H * P, 0.0f);
     const float rx = filter_.radiusX(), ry = filter_.radiusY();
-    const int A = layout_.aovFloats;
     for (size_t s = 0; s < S.size(); ++s) {
         float sx = S.x[s], sy = S.y[s];
         int px0 = std::max(pixels.x0, int(std::ceil(sx - rx - 0.5f)));
@@ -39,44 +41,48 @@ void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRec
         int py1 = std::min(pixels.y1 - 1, int(std::floor(sy + ry - 0.5f)));
         if (px0 > px1 || py0 > py1) continue;
         const int nx = px1 - px0 + 1, ny = py1 - py0 + 1;
-        const float ca[4] = {R.color[3 * s], R.color[3 * s + 1], R.color[3 * s + 2], R.alpha[s]};
-#if defined(__SSE2__)
-        const __m128 cv = _mm_loadu_ps(ca);
-#endif
         const float z = R.depth[s];
+        const bool hasDepth = !std::isinf(z);
+        // Times w, these add w, w z and w (the depth sums only for samples that saw something).
+        const float r = R.color[3 * s], g = R.color[3 * s + 1], b = R.color[3 * s + 2];
+        const float zw = hasDepth ? z : 0.0f, nw = hasDepth ? 1.0f : 0.0f;
+#if defined(__SSE2__)
+        // (Set from registers: four scalar stores loaded as one vector stall the load.)
+        const __m128 c0 = _mm_setr_ps(r, g, b, R.alpha[s]), c1 = _mm_setr_ps(1.0f, zw, nw, 0.0f);
+#else
+        const float c[Sums] = {r, g, b, R.alpha[s], 1.0f, zw, nw, 0.0f};
+#endif
         const float *aov = R.values.data() + s * size_t(A);
         const float scale = weights ? weights[s] : 1.0f;
-        const bool hasDepth = !std::isinf(z);
-        // A separable filter's factors once per column and row: weight(x, y) = wx * wy.
-        float wx[FilterTable::MaxTaps], wy[FilterTable::MaxTaps];
-        const bool separable =
-            filter_.separable() && nx <= FilterTable::MaxTaps && ny <= FilterTable::MaxTaps;
-        if (separable) {
-            for (int i = 0; i < nx; ++i) wx[i] = filter_.weightX(sx - (px0 + i + 0.5f));
-            for (int j = 0; j < ny; ++j) wy[j] = filter_.weightY(sy - (py0 + j + 0.5f));
-        }
-        const size_t first = size_t(py0 - pixels.y0) * W + size_t(px0 - pixels.x0);
-        float *row = &sum[first * F], *ws = &wsum[first], *zs = &zsum[first], *zn = &zw[first];
-        for (int j = 0; j < ny; ++j, row += size_t(W) * F, ws += W, zs += W, zn += W) {
-            float *out = row;
-            for (int i = 0; i < nx; ++i, out += F) {
-                float w = scale * (separable ? wx[i] * wy[j]
-                                             : filter_.weight(sx - (px0 + i + 0.5f),
-                                                              sy - (py0 + j + 0.5f)));
-                if (w == 0) continue;
+        float *row = &acc[(size_t(py0 - pixels.y0) * W + size_t(px0 - pixels.x0)) * P];
+        auto splat = [&](auto weightAt) {
+            for (int j = 0; j < ny; ++j, row += size_t(W) * P) {
+                float *out = row;
+                for (int i = 0; i < nx; ++i, out += P) {
+                    const float w = scale * weightAt(i, j);
+                    if (w == 0) continue;
 #if defined(__SSE2__)
-                // (The same products and sums as the scalar loop, four lanes at once.)
-                _mm_storeu_ps(out, _mm_add_ps(_mm_loadu_ps(out), _mm_mul_ps(_mm_set1_ps(w), cv)));
+                    // (The same products and sums as the scalar loop, four lanes at once.)
+                    const __m128 wv = _mm_set1_ps(w);
+                    _mm_storeu_ps(out, _mm_add_ps(_mm_loadu_ps(out), _mm_mul_ps(wv, c0)));
+                    _mm_storeu_ps(out + 4, _mm_add_ps(_mm_loadu_ps(out + 4), _mm_mul_ps(wv, c1)));
 #else
-                for (int k = 0; k < 4; ++k) out[k] += w * ca[k];
+                    for (int k = 0; k < Sums; ++k) out[k] += w * c[k];
 #endif
-                for (int k = 0; k < A; ++k) out[5 + k] += w * aov[k];
-                ws[i] += w;
-                if (hasDepth) {
-                    zs[i] += w * z;
-                    zn[i] += w;
+                    for (int k = 0; k < A; ++k) out[Sums + k] += w * aov[k];
                 }
             }
+        };
+        if (filter_.separable() && nx <= FilterTable::MaxTaps && ny <= FilterTable::MaxTaps) {
+            // A separable filter's factors once per column and row: weight(x, y) = wx * wy.
+            float wx[FilterTable::MaxTaps], wy[FilterTable::MaxTaps];
+            for (int i = 0; i < nx; ++i) wx[i] = filter_.weightX(sx - (px0 + i + 0.5f));
+            for (int j = 0; j < ny; ++j) wy[j] = filter_.weightY(sy - (py0 + j + 0.5f));
+            splat([&](int i, int j) { return wx[i] * wy[j]; });
+        } else {
+            splat([&](int i, int j) {
+                return filter_.weight(sx - (px0 + i + 0.5f), sy - (py0 + j + 0.5f));
+            });
         }
     }
     if (!deep_.empty()) {
@@ -91,12 +97,13 @@ void Film::addSamples(const SampleSet &S, const SampleResults &R, const PixelRec
     }
     for (int py = pixels.y0; py < pixels.y1; ++py)
         for (int px = pixels.x0; px < pixels.x1; ++px) {
-            size_t p = size_t(py - pixels.y0) * W + (px - pixels.x0);
+            const float *a = &acc[(size_t(py - pixels.y0) * W + (px - pixels.x0)) * P];
             float *out = &data_[(size_t(py) * xres_ + px) * F];
-            float inv = wsum[p] != 0 ? 1 / wsum[p] : 0;
-            for (int i = 0; i < F; ++i) out[i] = sum[p * F + i] * inv;
+            float inv = a[4] != 0 ? 1 / a[4] : 0;
+            for (int k = 0; k < 4; ++k) out[k] = a[k] * inv;
             // Depth averages only the samples that saw something; empty pixels stay infinite.
-            out[4] = zw[p] != 0 ? zsum[p] / zw[p] : Infinity;
+            out[4] = a[6] != 0 ? a[5] / a[6] : Infinity;
+            for (int k = 0; k < A; ++k) out[5 + k] = a[Sums + k] * inv;
         }
 }
 
