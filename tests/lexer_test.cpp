@@ -3,6 +3,9 @@
 #include "renderer/rib/lexer.h"
 #include "renderer/rib/parser.h"
 
+#include <cmath>
+#include <cstdlib>
+
 using namespace penumbra;
 
 namespace {
@@ -40,6 +43,21 @@ TEST_CASE("lexer reads numbers, strings, brackets and names with their lines") {
     CHECK(t[8].text == "a \"q\" b");
     CHECK(t[8].line == 3);
     CHECK(t[9].text == "Name2");
+}
+
+TEST_CASE("lexer numbers round exactly as strtod rounds them, signs and extremes included") {
+    const char *numbers[] = {"0.1",   "-.5",     "+3",           "+.25",   "5.",
+                             "1e-40", "-1e-320", "3.4028234e38", "1E+2",   "0.30000000000000004",
+                             "7e-46", "-0",      "123456789012", "2.5e-1", "16777217"};
+    for (const char *text : numbers) {
+        auto t = lex(text);
+        REQUIRE(t.size() == 1);
+        CHECK(t[0].number == std::strtod(text, nullptr));
+        CHECK(std::signbit(t[0].number) == (text[0] == '-'));
+    }
+    // Too large for a float, or no number at all, even where a prefix would parse.
+    for (const char *bad : {"3.5e38", "1e400", "-", "1e", "+-1", "1.5.2", "--2", "1e+"})
+        CHECK_THROWS_AS(lex(bad), RibError);
 }
 
 TEST_CASE("lexer errors carry the line of the fault") {

@@ -6,6 +6,7 @@
 #include <zlib.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -149,16 +150,28 @@ Token Lexer::next() {
     }
     if ((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.') {
         std::string number;
-        while (peek() > 0 && std::strchr("0123456789+-.eE", peek())) {
+        auto numberChar = [](int d) {
+            return (d >= '0' && d <= '9') || d == '+' || d == '-' || d == '.' || d == 'e' ||
+                   d == 'E';
+        };
+        while (numberChar(peek())) {
             number += char(get());
             if (number.size() > 512) fail("malformed number \"" + number.substr(0, 64) + "...\"");
         }
-        char *stop = nullptr;
-        errno = 0;
-        double v = std::strtod(number.c_str(), &stop);
-        if (stop == number.c_str() || size_t(stop - number.c_str()) != number.size())
-            fail("malformed number \"" + number.substr(0, 64) + "\"");
-        if (errno == ERANGE && std::abs(v) > 1.0) fail("number out of range \"" + number + "\"");
+        // from_chars rounds as strtod does, several times faster; strtod keeps the cases it
+        // reads differently (a leading '+', out of range).
+        const char *first = number.data(), *last = first + number.size();
+        double v = 0;
+        auto [ptr, ec] = std::from_chars(first, last, v);
+        if (number[0] == '+' || ec != std::errc() || ptr != last) {
+            char *stop = nullptr;
+            errno = 0;
+            v = std::strtod(number.c_str(), &stop);
+            if (stop == number.c_str() || size_t(stop - number.c_str()) != number.size())
+                fail("malformed number \"" + number.substr(0, 64) + "\"");
+            if (errno == ERANGE && std::abs(v) > 1.0)
+                fail("number out of range \"" + number + "\"");
+        }
         if (!std::isfinite(v)) fail("number is not finite \"" + number + "\"");
         // Every number becomes a float: larger ones would turn into infinities there.
         if (std::abs(v) > std::numeric_limits<float>::max())
