@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "renderer/hider/coverage_simd.h"
@@ -103,4 +104,39 @@ TEST_CASE("the batched test of corners that move per sample agrees with the scal
     }
     CHECK(wrong == 0);
     CHECK(inside > 1000);
+}
+
+TEST_CASE("the batched inverse bilinear map gives the scalar one's (u, v), to the bit") {
+    Rng rng(21);
+    auto f = [&](float lo, float hi) { return lo + (hi - lo) * rng.uniform(); };
+    int wrong = 0, linear = 0, quadratic = 0;
+    for (int t = 0; t < 3000; ++t) {
+        // Parallelograms (the linear branch), trapezoids and general quads, bow-ties, collapsed
+        // edges and slivers; samples inside, on corners and far outside (clamped answers).
+        Vec2 q[4];
+        for (Vec2 &p : q) p = Vec2(f(0, 2), f(0, 2));
+        if (t % 3 == 0) q[3] = q[1] + q[2] - q[0];
+        if (t % 7 == 0) q[3] = q[2];
+        if (t % 11 == 0)
+            for (Vec2 &p : q) p = Vec2(f(-1e3f, 1e3f), f(-1e-3f, 1e-3f));
+        Vec2 g = q[0] - q[1] + q[3] - q[2], fv = q[2] - q[0];
+        (std::abs(g.x * fv.y - g.y * fv.x) < 1e-6f ? linear : quadratic)++;
+        InverseBilinear inverse{q[0], q[1], q[2], q[3]};
+        alignas(xsimd::default_arch::alignment()) float x[SampleLanes], y[SampleLanes],
+            u[SampleLanes], v[SampleLanes];
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            Vec2 s = l == 0 ? q[t % 4] : Vec2(f(-1, 3), f(-1, 3));
+            x[l] = s.x, y[l] = s.y;
+        }
+        FloatBatch bu, bv;
+        inverse(FloatBatch::load_aligned(x), FloatBatch::load_aligned(y), &bu, &bv);
+        bu.store_aligned(u), bv.store_aligned(v);
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            Vec2 want = inverseBilinear(q[0], q[1], q[2], q[3], Vec2(x[l], y[l]));
+            wrong += std::memcmp(&want.x, &u[l], 4) != 0 || std::memcmp(&want.y, &v[l], 4) != 0;
+        }
+    }
+    CHECK(wrong == 0);
+    CHECK(linear > 500);
+    CHECK(quadratic > 1000);
 }

@@ -68,6 +68,42 @@ inline FloatBatch::batch_bool_type insideQuad(const FloatBatch px[4], const Floa
     return in;
 }
 
+// inverseBilinear for a batch of samples in one micropolygon, lane by lane: both branches
+// computed and selected, std::clamp's comparisons kept (so a -0 stays -0), hence the same bits.
+struct InverseBilinear {
+    Vec2 p00, e, f, g;
+    float k2, ef;
+
+    InverseBilinear(const Vec2 &q00, const Vec2 &p10, const Vec2 &p01, const Vec2 &p11)
+        : p00(q00),
+          e(p10 - q00),
+          f(p01 - q00),
+          g(q00 - p10 + p11 - p01),
+          k2(g.x * f.y - g.y * f.x),
+          ef(e.x * f.y - e.y * f.x) {}
+
+    void operator()(const FloatBatch &x, const FloatBatch &y, FloatBatch *u, FloatBatch *v) const {
+        using B = FloatBatch;
+        auto clamp01 = [](B t) {
+            t = xsimd::select(xsimd::isfinite(t), t, B(0.5f));
+            return xsimd::select(t < B(0.0f), B(0.0f), xsimd::select(B(1.0f) < t, B(1.0f), t));
+        };
+        const B hx = x - B(p00.x), hy = y - B(p00.y);
+        const B K2(k2);
+        const B k1 = B(ef) + (hx * B(g.y) - hy * B(g.x)), k0 = hx * B(e.y) - hy * B(e.x);
+        const auto linear = xsimd::abs(K2) < B(1e-6f) * (xsimd::abs(k1) + B(1e-30f));
+        const B vLinear = xsimd::select(k1 != B(0.0f), -k0 / k1, B(0.5f));
+        B w = k1 * k1 - B(4.0f) * k0 * K2;
+        w = xsimd::select(w > B(0.0f), xsimd::sqrt(w), B(0.0f));
+        const B v1 = (-k1 - w) / (B(2.0f) * K2), v2 = (-k1 + w) / (B(2.0f) * K2);
+        const B vQuadratic = xsimd::select((v1 >= B(-1e-3f)) & (v1 <= B(1 + 1e-3f)), v1, v2);
+        *v = clamp01(xsimd::select(linear, vLinear, vQuadratic));
+        const B denX = B(e.x) + B(g.x) * *v, denY = B(e.y) + B(g.y) * *v;
+        *u = clamp01(xsimd::select(xsimd::abs(denX) > xsimd::abs(denY), (hx - B(f.x) * *v) / denX,
+                                   (hy - B(f.y) * *v) / denY));
+    }
+};
+
 // Bit l of the result: lane l of `b` is true.
 inline unsigned laneMask(const FloatBatch::batch_bool_type &b) {
 #if XSIMD_WITH_AVX

@@ -391,22 +391,48 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             });
         }
     } else {
-        // Static: gather the samples of the image strata the bound touches that the test
-        // cannot skip, then test them SampleLanes at a time (in the same order: each sample
-        // once, so the order of their hits changes nothing).
+        // Static: the samples of the image strata the bound touches that the test cannot skip,
+        // tested SampleLanes at a time (each sample once, so the order of hits changes nothing).
+        const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
+                           g.positions[0][idx[3]]};
+        const QuadEdges edges{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
+        const InverseBilinear inverse{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
+        const FloatBatch z0(v[0].z), z1(v[1].z), z2(v[2].z), z3(v[3].z);
+        // Tests the lanes set in `lanes` of samples at (x, y); sampleOf(l) names lane l's sample.
+        auto testLanes = [&](const FloatBatch &x, const FloatBatch &y, unsigned lanes,
+                             auto &&sampleOf) __attribute__((always_inline)) {
+            counters_.sampleTests += unsigned(std::popcount(lanes));
+            unsigned in = laneMask(edges.inside(x, y)) & lanes;
+            if (!in) return;
+            // covered(), lanes at once: where each sample hits, and its depth there.
+            FloatBatch u, w;
+            inverse(x, y, &u, &w);
+            const FloatBatch bottom = z0 + (z1 - z0) * u, top = z2 + (z3 - z2) * u;
+            alignas(xsimd::default_arch::alignment()) float hu[SampleLanes], hv[SampleLanes],
+                hz[SampleLanes];
+            (bottom + (top - bottom) * w).store_aligned(hz);
+            u.store_aligned(hu), w.store_aligned(hv);
+            for (; in; in &= in - 1) {
+                const unsigned l = unsigned(std::countr_zero(in));
+                const size_t s = sampleOf(l);
+                const float z = hz[l];
+                if (!(z >= settings_.nearClip && z <= settings_.farClip)) continue;
+                if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) continue;
+                hit(g, idx, Vec2(hu[l], hv[l]), z, s, opaque);
+            }
+        };
         const int nx = S.nx, ny = S.ny;
         // A row of 4 strata is one batch when samples are stored in image order: the bound and
-        // early-z tests of the scalar path, lane by lane, and the lanes kept in order.
+        // early-z tests of the scalar path lane by lane, then the test of the lanes kept.
         const bool rowBatches = !S.timeOrdered && nx == int(SampleLanes);
         const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y), nearest(zmin);
-        auto gatherRow = [&](size_t row, int sx0, int sx1) {
-            FloatBatch x = FloatBatch::load_unaligned(&S.x[row]),
-                       y = FloatBatch::load_unaligned(&S.y[row]);
+        auto testRow = [&](size_t row, int sx0, int sx1) {
+            const FloatBatch x = FloatBatch::load_unaligned(&S.x[row]),
+                             y = FloatBatch::load_unaligned(&S.y[row]);
             auto keep = (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
             if (earlyZ) keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[row]));
             unsigned lanes = laneMask(keep) & ((2u << sx1) - 1) & ~((1u << sx0) - 1);
-            for (; lanes; lanes &= lanes - 1)
-                todo.push_back(uint32_t(row + unsigned(std::countr_zero(lanes))));
+            if (lanes) testLanes(x, y, lanes, [&](unsigned l) { return row + l; });
         };
         for (int py = y0; py <= y1; ++py) {
             int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
@@ -417,7 +443,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 if (!S.isActive(S.pixelIndex(px, py))) continue;
                 size_t base = S.pixelIndex(px, py) * N;
                 if (rowBatches) {
-                    for (int sy = sy0; sy <= sy1; ++sy) gatherRow(base + size_t(sy) * nx, sx0, sx1);
+                    for (int sy = sy0; sy <= sy1; ++sy) testRow(base + size_t(sy) * nx, sx0, sx1);
                     continue;
                 }
                 for (int sy = sy0; sy <= sy1; ++sy)
@@ -428,17 +454,10 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     }
             }
         }
-        if (testedAlone()) return;
-        counters_.sampleTests += todo.size();
-        const Vec3 v[4] = {g.positions[0][idx[0]], g.positions[0][idx[1]], g.positions[0][idx[2]],
-                           g.positions[0][idx[3]]};
-        const QuadEdges edges{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
         for (size_t k = 0; k < todo.size(); k += SampleLanes) {
             size_t n = load(k);
-            unsigned in =
-                laneMask(edges.inside(FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly)));
-            for (size_t l = 0; l < n; ++l)
-                if (in & (1u << l)) covered(todo[k + l], v);
+            testLanes(FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly), (1u << n) - 1,
+                      [&](unsigned l) { return todo[k + l]; });
         }
     }
 }
