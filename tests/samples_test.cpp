@@ -175,6 +175,18 @@ TEST_CASE("a frame without motion or lens draws no times or lens positions, and 
     for (int i = 0; i < 5; ++i) a.next();
     b.skip(5);
     CHECK(a.next() == b.next());
+    // A jump is the same steps as one multiply-add, for any generator of the stream.
+    for (uint64_t n : {0, 1, 2, 3, 5, 30, 31, 1000, 65537}) {
+        INFO(n);
+        Rng c(11), d(11);
+        c.skip(int(n));
+        d.skip(Rng(0).jump(n));
+        CHECK(c.next() == d.next());
+        Rng e(3, 9), f(3, 9);  // another stream jumps by its own increment
+        e.skip(int(n));
+        f.skip(f.jump(n));
+        CHECK(e.next() == f.next());
+    }
     // Image positions match those of the frame with both effects, sample for sample (that
     // frame stores samples by time stratum: imageOrder finds each image stratum's).
     for (int n : {3, 4}) {

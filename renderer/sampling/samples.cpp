@@ -103,6 +103,11 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     // Square powers of two take dyadic strata (see dyadicStrata); others shuffle independently.
     bool dyadic = s.nx == s.ny && s.nx > 1 && (s.nx & (s.nx - 1)) == 0;
     std::vector<int> bayer = dyadic ? bayerMatrix(s.nx) : std::vector<int>{};
+    // A still pinhole frame skips all of a pixel's shuffle draws in one jump, and each sample's
+    // time and lens draws in another (the per-pixel generators share one stream).
+    const bool still = !s.motion && !s.lens;
+    const Rng::Jump stillShuffle = Rng(0).jump(2 * uint64_t(N - 1) + (dyadic ? 2 : 0)),
+                    stillSample = Rng(0).jump(s.jitter ? 3 : 0);
     for (int py = rect.y0; py < rect.y1; ++py)
         for (int px = rect.x0; px < rect.x1; ++px) {
             uint64_t pixelSeed = hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)),
@@ -143,26 +148,34 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                 const int skipped = s.jitter ? 1 : 0;
                 std::iota(timeStratum.begin(), timeStratum.end(), 0);
                 std::iota(lensStratum.begin(), lensStratum.end(), 0);
-                for (int i = N - 1; i > 0; --i) {
-                    if (s.motion)
-                        std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
-                    else
-                        rng.skip(1);
-                    if (s.lens)
-                        std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
-                    else
-                        rng.skip(1);
+                if (still) {
+                    rng.skip(stillShuffle);
+                } else {
+                    for (int i = N - 1; i > 0; --i) {
+                        if (s.motion)
+                            std::swap(timeStratum[i], timeStratum[rng.below(uint32_t(i + 1))]);
+                        else
+                            rng.skip(1);
+                        if (s.lens)
+                            std::swap(lensStratum[i], lensStratum[rng.below(uint32_t(i + 1))]);
+                        else
+                            rng.skip(1);
+                    }
+                    // (Lens strata stay shuffled: a dyadic pattern there would tie them to the
+                    // time strata, and defocus alone was measured noisier with it.)
+                    if (dyadic && s.motion)
+                        dyadicStrata(s.nx, bayer, rng, timeStratum);
+                    else if (dyadic)
+                        rng.skip(2);
                 }
-                // (Lens strata stay shuffled: a dyadic pattern there would tie them to the
-                // time strata, and defocus alone was measured noisier with it.)
-                if (dyadic && s.motion)
-                    dyadicStrata(s.nx, bayer, rng, timeStratum);
-                else if (dyadic)
-                    rng.skip(2);
                 for (int i = 0; i < N; ++i) {
                     int sx = i % s.nx, sy = i / s.nx;
                     imageCell[i] = i;
                     image[i] = Vec2((sx + jitter()) / s.nx, (sy + jitter()) / s.ny);
+                    if (still) {
+                        rng.skip(stillSample);
+                        continue;
+                    }
                     if (s.motion)
                         times[i] = (timeStratum[i] + jitter()) / N;
                     else

@@ -57,6 +57,21 @@ class Rng {
     void skip(int n) {
         for (; n > 0; --n) state_ = state_ * Multiplier + inc_;
     }
+    // n steps of this stream's generator as one multiply-add (the LCG's jump ahead): skip(jump)
+    // leaves the state where skip(n) would, for any generator of the same stream.
+    struct Jump {
+        uint64_t mult = 1, plus = 0;
+    };
+    Jump jump(uint64_t n) const {
+        Jump j;
+        for (uint64_t m = Multiplier, c = inc_; n > 0; n >>= 1) {
+            if (n & 1) j.mult *= m, j.plus = j.plus * m + c;
+            c *= m + 1;
+            m *= m;
+        }
+        return j;
+    }
+    void skip(const Jump &j) { state_ = state_ * j.mult + j.plus; }
 
   private:
     static constexpr uint64_t Multiplier = 6364136223846793005ULL;
