@@ -39,11 +39,17 @@ TEST_CASE("every sampler puts one sample in each image, time and lens stratum of
                 CHECK(int(S.time[s] * N) == k);  // time-ordered within the pixel
                 CHECK(S.lensU[s] * S.lensU[s] + S.lensV[s] * S.lensV[s] <= 1.0001f);
                 lens.insert(S.lensStratum[s]);
-                CHECK(S.lensOrder[size_t(p) * N + S.lensStratum[s]] == s);
-                // The stratum's bound holds the sample's lens position.
-                const Bounds2f &b = S.lensStratumBounds[S.lensStratum[s]];
-                CHECK(S.lensU[s] >= b.lo.x);
-                CHECK(S.lensU[s] <= b.hi.x);
+                // The concentric image of the stratum's cell holds the sample's lens position
+                // (the map takes a cell's boundary to its image's boundary).
+                const int lx = S.lensStratum[s] % 4, ly = S.lensStratum[s] / 4;
+                Bounds2f b;
+                for (int e = 0; e <= 32; ++e)
+                    for (Vec2 q : {Vec2(e, 0), Vec2(e, 32), Vec2(0, e), Vec2(32, e)})
+                        b.extend(concentricDisk((lx + q.x / 32) / 4, (ly + q.y / 32) / 4));
+                CHECK(S.lensU[s] >= b.lo.x - 0.01f);
+                CHECK(S.lensU[s] <= b.hi.x + 0.01f);
+                CHECK(S.lensV[s] >= b.lo.y - 0.01f);
+                CHECK(S.lensV[s] <= b.hi.y + 0.01f);
             }
             CHECK(image.size() == N);
             CHECK(time.size() == N);

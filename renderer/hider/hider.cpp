@@ -200,18 +200,13 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 if (size_t p = S.pixelIndex(px, py); S.isActive(p)) visit(p * N);
     };
 
-    // Lens shift of each lens stratum: its lens-space bound times the range of w.
-    auto lensShift = [&](int k) {
-        const Bounds2f &lens = S.lensStratumBounds[k];
-        auto range = [&](float l0, float l1, float scale, float *lo, float *hi) {
-            float a = l0 * wlo, b = l0 * whi, c = l1 * wlo, d = l1 * whi;
-            *lo = std::min({a, b, c, d}) * scale;
-            *hi = std::max({a, b, c, d}) * scale;
-        };
-        Bounds2f r;
-        range(lens.lo.x, lens.hi.x, settings_.lensScaleX, &r.lo.x, &r.hi.x);
-        range(lens.lo.y, lens.hi.y, settings_.lensScaleY, &r.lo.y, &r.hi.y);
-        return r;
+    // The bound shifted by sample s's own lens position: a vertex at depth z moves by
+    // lensU * lensScaleX * w(z), and w(z) lies in [wlo, whi] (rounding keeps that order).
+    auto shiftedBound = [&](const Bounds2f &b, size_t s) {
+        const float u = S.lensU[s] * settings_.lensScaleX, v = S.lensV[s] * settings_.lensScaleY;
+        return Bounds2f{
+            Vec2(b.lo.x + std::min(u * wlo, u * whi), b.lo.y + std::min(v * wlo, v * whi)),
+            Vec2(b.hi.x + std::max(u * wlo, u * whi), b.hi.y + std::max(v * wlo, v * whi))};
     };
     // A sample that cannot be skipped goes on the list for the batched test (static
     // micropolygons: the corners are the same for every sample, or shift with its lens position).
@@ -273,31 +268,93 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             }
         }
     };
-    if (Lens && !Moving && std::max(coc.x, coc.y) < 1) {
-        // Nearly in focus: one widened bound is cheaper than one per lens stratum.
+    // The gathered samples of a moving micropolygon, lanes at once: each lane places the
+    // corners at its own time (and shifts them by its own lens position) as test() does.
+    auto testMoving = [&]() {
+        if (testedAlone()) return;
+        counters_.sampleTests += todo.size();
+        const Vec3 *const *P = cam ? g.cameraPositions.data() : g.positions.data();
+        const RasterProjection &proj = settings_.projection;
+        alignas(xsimd::default_arch::alignment()) float a[4][3][SampleLanes], d[4][3][SampleLanes],
+            f[SampleLanes], out[4][3][SampleLanes];
+        for (size_t k = 0; k < todo.size(); k += SampleLanes) {
+            const size_t n = load(k);
+            for (size_t l = 0; l < SampleLanes; ++l) {
+                int key;
+                findKey(g.keyTimes, S.time[todo[k + std::min(l, n - 1)]], &key, &f[l]);
+                const int key1 = std::min(key + 1, keys - 1);
+                for (int c = 0; c < 4; ++c)
+                    for (int x = 0; x < 3; ++x) {
+                        a[c][x][l] = P[key][idx[c]][x];
+                        d[c][x][l] = P[key1][idx[c]][x];
+                    }
+            }
+            const FloatBatch t = FloatBatch::load_aligned(f);
+            FloatBatch px[4], py[4];
+            auto front = FloatBatch::batch_bool_type(true);
+            for (int c = 0; c < 4; ++c) {
+                FloatBatch p[3];
+                for (int x = 0; x < 3; ++x) {
+                    const FloatBatch lo = FloatBatch::load_aligned(a[c][x]);
+                    p[x] = lo + (FloatBatch::load_aligned(d[c][x]) - lo) * t;
+                }
+                if (cam) {
+                    // The projection of RasterProjection, lane by lane.
+                    front = front & !(p[2] < FloatBatch(proj.eyeEpsilon));
+                    FloatBatch sx = p[0] * FloatBatch(proj.screenScale),
+                               sy = p[1] * FloatBatch(proj.screenScale);
+                    if (proj.perspective) sx = sx / p[2], sy = sy / p[2];
+                    p[0] = (sx - FloatBatch(proj.left)) * FloatBatch(proj.rasterPerScreenX);
+                    p[1] = (FloatBatch(proj.top) - sy) * FloatBatch(proj.rasterPerScreenY);
+                }
+                if (Lens) {
+                    const FloatBatch w = FloatBatch(settings_.invFocalDistance) - 1.0f / p[2];
+                    p[0] =
+                        p[0] + FloatBatch::load_aligned(lu) * FloatBatch(settings_.lensScaleX) * w;
+                    p[1] =
+                        p[1] + FloatBatch::load_aligned(lv) * FloatBatch(settings_.lensScaleY) * w;
+                }
+                px[c] = p[0], py[c] = p[1];
+                for (int x = 0; x < 3; ++x) p[x].store_aligned(out[c][x]);
+            }
+            unsigned in = laneMask(front & insideQuad(px, py, FloatBatch::load_aligned(lx),
+                                                      FloatBatch::load_aligned(ly))) &
+                          ((1u << n) - 1);
+            for (; in; in &= in - 1) {
+                const unsigned l = unsigned(std::countr_zero(in));
+                Vec3 v[4];
+                for (int c = 0; c < 4; ++c) v[c] = Vec3(out[c][0][l], out[c][1][l], out[c][2][l]);
+                covered(todo[k + l], v);
+            }
+        }
+    };
+    if (Lens && !Moving) {
+        // Defocus: each sample of the pixels the widened bound touches against the bound shifted
+        // by its own lens position (tighter than one bound per lens stratum), four lanes at once
+        // (shiftedBound's operations per lane).
+        const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y), nearest(zmin);
+        const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY), lo(wlo),
+            hi(whi);
+        const size_t batched = size_t(N) / SampleLanes * SampleLanes;
         forPixels(full, [&](size_t base) {
-            for (int si = 0; si < N; ++si)
-                if (inside(full, base + si)) gather(base + si);
+            for (size_t s = base; s < base + batched; s += SampleLanes) {
+                const FloatBatch u = FloatBatch::load_unaligned(&S.lensU[s]) * scaleX,
+                                 v = FloatBatch::load_unaligned(&S.lensV[s]) * scaleY;
+                const FloatBatch x = FloatBatch::load_unaligned(&S.x[s]),
+                                 y = FloatBatch::load_unaligned(&S.y[s]);
+                auto keep = (x >= loX + xsimd::min(u * lo, u * hi)) &
+                            (x <= hiX + xsimd::max(u * lo, u * hi)) &
+                            (y >= loY + xsimd::min(v * lo, v * hi)) &
+                            (y <= hiY + xsimd::max(v * lo, v * hi));
+                if (earlyZ) keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[s]));
+                for (unsigned lanes = laneMask(keep); lanes; lanes &= lanes - 1)
+                    todo.push_back(uint32_t(s + unsigned(std::countr_zero(lanes))));
+            }
+            for (size_t s = base + batched; s < base + N; ++s)
+                if (inside(shiftedBound(box, s), s)) gather(s);
         });
         testThroughLens();
-    } else if (Lens && !Moving) {
-        // Defocus: one bound per lens stratum, holding one sample of every pixel (so each
-        // sample is gathered once).
-        for (int k = 0; k < N; ++k) {
-            Bounds2f shift = lensShift(k);
-            Bounds2f b{box.lo + shift.lo, box.hi + shift.hi};
-            forPixels(b, [&](size_t base) {
-                size_t s = S.lensOrder[base + k];
-                if (inside(b, s)) gather(s);
-            });
-        }
-        testThroughLens();
     } else if (Moving) {
-        std::vector<Bounds2f> &shifts = shiftScratch_;
-        if (Lens) {
-            shifts.resize(N);
-            for (int k = 0; k < N; ++k) shifts[k] = lensShift(k);
-        }
         // Motion: cut the shutter into intervals with their own, tighter bounds. Samples are
         // time-sorted in each pixel, so an interval is a run of sample indices.
         float extent = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
@@ -364,7 +421,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                             size_t s = base + si;
                             int f =
                                 std::clamp(int((S.time[s] - ta) / (tb - ta) * Fine), 0, Fine - 1);
-                            if (!skip[f] && inside(fine[f], s)) test(s);
+                            if (!skip[f] && inside(fine[f], s)) gather(s);
                         }
                     });
                     continue;
@@ -372,24 +429,22 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             }
             if (Lens) {
                 // Motion and defocus: each sample's bound is its interval's, shifted by its
-                // lens stratum's circle of confusion.
+                // own lens position.
                 Bounds2f all = b;
                 all.lo -= coc;
                 all.hi += coc;
                 forPixels(all, [&](size_t base) {
-                    for (int si = s0; si < s1; ++si) {
-                        size_t s = base + si;
-                        const Bounds2f &shift = shifts[S.lensStratum[s]];
-                        if (inside(Bounds2f{b.lo + shift.lo, b.hi + shift.hi}, s)) test(s);
-                    }
+                    for (int si = s0; si < s1; ++si)
+                        if (inside(shiftedBound(b, base + si), base + si)) gather(base + si);
                 });
                 continue;
             }
             forPixels(b, [&](size_t base) {
                 for (int si = s0; si < s1; ++si)
-                    if (inside(b, base + si)) test(base + si);
+                    if (inside(b, base + si)) gather(base + si);
             });
         }
+        testMoving();
     } else {
         // Static: the samples of the image strata the bound touches that the test cannot skip,
         // tested SampleLanes at a time (each sample once, so the order of hits changes nothing).

@@ -104,7 +104,6 @@ class Hider {
     SampleResults results_;
     HiderCounters counters_;
     std::vector<float> scratch_;
-    std::vector<Bounds2f> shiftScratch_;
     std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
 };
 

@@ -77,21 +77,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     out.x.resize(total), out.y.resize(total), out.time.resize(total);
     out.lensU.resize(total), out.lensV.resize(total);
     std::vector<int> timeStratum(N), lensStratum(N);
-    out.lensOrder.assign(s.lens ? total : 0, 0);
     out.lensStratum.assign(s.lens ? total : 0, 0);
     out.imageOrder.assign(s.motion ? total : 0, 0);
-    out.lensStratumBounds.assign(s.lens ? N : 0, Bounds2f{});
-    // The concentric map is a homeomorphism: a cell's image is bounded by its boundary's image.
-    for (int k = 0; k < (s.lens ? N : 0); ++k) {
-        int lx = k % s.nx, ly = k / s.nx;
-        Bounds2f &b = out.lensStratumBounds[k];
-        for (int e = 0; e <= 32; ++e) {
-            float f = e / 32.0f;
-            for (Vec2 p : {Vec2(f, 0), Vec2(f, 1), Vec2(0, f), Vec2(1, f)})
-                b.extend(concentricDisk((lx + p.x) / s.nx, (ly + p.y) / s.ny));
-        }
-        b.lo -= Vec2(0.01f), b.hi += Vec2(0.01f);
-    }
     float duration = s.shutterClose - s.shutterOpen;
     bool sobol = s.sampler == SamplerKind::Sobol && sobolSupports(s.nx, s.ny);
     int bits = 0;
@@ -206,7 +193,6 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                     Vec2 d = concentricDisk(lens[i].x, lens[i].y);
                     out.lensU[k] = d.x;
                     out.lensV[k] = d.y;
-                    out.lensOrder[base + lensStratum[i]] = uint32_t(k);
                     out.lensStratum[k] = uint16_t(lensStratum[i]);
                 } else {
                     out.lensU[k] = out.lensV[k] = 0;

@@ -49,13 +49,11 @@ struct SampleSet {
     // Per pixel, 0 where the batch leaves the pixel out (adaptive sampling); empty: all pixels.
     std::vector<uint8_t> active;
     std::vector<float> x, y, time, lensU, lensV;
-    // Per pixel, the sample holding each lens stratum; and each stratum's lens-space bound, so
-    // the hider can bound a defocused micropolygon per stratum.
-    std::vector<uint32_t> lensOrder;
-    std::vector<uint16_t> lensStratum;  // per sample: which lens stratum it holds
+    // Per sample, which lens stratum it holds (the hider bounds each sample by its own lens
+    // position; this says the positions are stratified).
+    std::vector<uint16_t> lensStratum;
     // With time order: per pixel, the sample in each image stratum (row by row).
     std::vector<uint16_t> imageOrder;
-    std::vector<Bounds2f> lensStratumBounds;
     size_t pixelIndex(int px, int py) const {
         return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
     }
@@ -63,8 +61,7 @@ struct SampleSet {
     bool isActive(size_t pixel) const { return active.empty() || active[pixel]; }
     size_t bytes() const {
         return heapBytes(active) + heapBytes(x) + heapBytes(y) + heapBytes(time) +
-               heapBytes(lensU) + heapBytes(lensV) + heapBytes(lensOrder) + heapBytes(lensStratum) +
-               heapBytes(imageOrder) + heapBytes(lensStratumBounds);
+               heapBytes(lensU) + heapBytes(lensV) + heapBytes(lensStratum) + heapBytes(imageOrder);
     }
 };
 
