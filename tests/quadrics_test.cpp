@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <cstring>
+
 #include "renderer/geometry/shape.h"
 #include "renderer/scene/attributes.h"
 
@@ -143,4 +146,36 @@ TEST_CASE("a bicubic patch evaluates a point alike in a batch or alone, as the R
     std::vector<Vec3> Q(n);
     patch->evaluate(n, uv.data(), Q.data(), nullptr, nullptr);
     CHECK(Q == P);
+}
+
+TEST_CASE(
+    "a quadric evaluates a point alike in a grid or alone (its sines are remembered by bits)") {
+    for (auto [kind, args] :
+         {std::pair{QuadricKind::Sphere, std::vector<float>{2, -2, 2, 360}},
+          std::pair{QuadricKind::Torus, std::vector<float>{3, 1, 0, 360, 270}},
+          std::pair{QuadricKind::Sphere, std::vector<float>{1, -0.5f, 1, -90}},
+          std::pair{QuadricKind::Cylinder, std::vector<float>{1, -1, 1, 300}}}) {
+        auto shape = makeQuadric(kind, args);
+        // A grid (u repeats down columns, v along rows), signed zeros, and many distinct values
+        // so the memo's slots collide.
+        std::vector<Vec2> uv;
+        for (int j = 0; j <= 9; ++j)
+            for (int i = 0; i <= 9; ++i) uv.push_back(Vec2(i / 9.0f, j / 9.0f));
+        for (int k = 0; k < 300; ++k)
+            uv.push_back(Vec2(std::fmod(k * 0.6180339f, 1.0f), k / 300.0f));
+        uv.push_back(Vec2(-0.0f, -0.0f));
+        uv.push_back(Vec2(0.0f, 0.0f));
+        const int n = int(uv.size());
+        std::vector<Vec3> P(n), du(n), dv(n);
+        shape->evaluate(n, uv.data(), P.data(), du.data(), dv.data());
+        int wrong = 0;
+        for (int i = 0; i < n; ++i) {
+            Vec3 p, a, b;
+            shape->evaluate(1, &uv[i], &p, &a, &b);
+            wrong += std::memcmp(&p, &P[i], sizeof p) != 0 ||
+                     std::memcmp(&a, &du[i], sizeof a) != 0 ||
+                     std::memcmp(&b, &dv[i], sizeof b) != 0;
+        }
+        CHECK(wrong == 0);
+    }
 }

@@ -1,5 +1,6 @@
 // Sphere, Cylinder, Cone, Disk, Paraboloid, Hyperboloid and Torus with their sweeps (RI 3.2 5.2).
 #include <cmath>
+#include <cstring>
 
 #include "renderer/geometry/polynomial.h"
 #include "renderer/geometry/shape.h"
@@ -123,9 +124,10 @@ class Quadric : public Shape {
     }
 
     void evaluate(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const override {
+        SinCos aroundMemo, acrossMemo;
         for (int i = 0; i < n; ++i) {
             Vec3 p, du, dv;
-            point(uv[i].x, uv[i].y, &p, &du, &dv);
+            point(uv[i].x, uv[i].y, aroundMemo, acrossMemo, &p, &du, &dv);
             P[i] = p;
             if (dPdu) dPdu[i] = du;
             if (dPdv) dPdv[i] = dv;
@@ -272,13 +274,34 @@ class Quadric : public Shape {
         return true;
     }
 
-    void point(float u, float v, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const {
+    // cos and sin of angles, remembered by the angle's bits: a grid repeats its u down each
+    // column and its v along each row, and the same float always gives the same two values.
+    struct SinCos {
+        static constexpr int Size = 64;
+        uint32_t key[Size];
+        bool known[Size] = {};
+        float c[Size], s[Size];
+        void operator()(float angle, float *cosine, float *sine) {
+            uint32_t bits;
+            std::memcpy(&bits, &angle, sizeof bits);
+            const uint32_t slot = (bits * 2654435761u) >> 26;
+            if (!known[slot] || key[slot] != bits) {
+                known[slot] = true, key[slot] = bits;
+                c[slot] = std::cos(angle), s[slot] = std::sin(angle);
+            }
+            *cosine = c[slot], *sine = s[slot];
+        }
+    };
+    void point(float u, float v, SinCos &aroundMemo, SinCos &acrossMemo, Vec3 *P, Vec3 *dPdu,
+               Vec3 *dPdv) const {
         float theta = u * thetaMax_;
-        float ct = std::cos(theta), st = std::sin(theta);
+        float ct, st;
+        aroundMemo(theta, &ct, &st);
         switch (kind_) {
             case QuadricKind::Sphere: {
                 float phi = phiMin_ + v * (phiMax_ - phiMin_);
-                float cp = std::cos(phi), sp = std::sin(phi);
+                float cp, sp;
+                acrossMemo(phi, &cp, &sp);
                 *P = Vec3(r_ * ct * cp, r_ * st * cp, r_ * sp);
                 *dPdu = thetaMax_ * Vec3(-r_ * st * cp, r_ * ct * cp, 0);
                 *dPdv = (phiMax_ - phiMin_) * Vec3(-r_ * ct * sp, -r_ * st * sp, r_ * cp);
@@ -322,7 +345,8 @@ class Quadric : public Shape {
             }
             case QuadricKind::Torus: {
                 float phi = phiMin_ + v * (phiMax_ - phiMin_);
-                float cp = std::cos(phi), sp = std::sin(phi);
+                float cp, sp;
+                acrossMemo(phi, &cp, &sp);
                 float r = r_ + rMinor_ * cp;
                 *P = Vec3(r * ct, r * st, rMinor_ * sp);
                 *dPdu = thetaMax_ * Vec3(-r * st, r * ct, 0);
