@@ -43,28 +43,11 @@ class BicubicPatch : public Shape {
         return hashFloats(ub_.m, 16, hashFloats(vb_.m, 16, hashFloats(&p_[0].x, 48, 0xb3)));
     }
     void evaluate(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const override {
-        // Points a batch at a time, then the rest one by one: the same products and sums in
-        // the same order per lane, so a point does not depend on its batch.
-        constexpr int L = FloatBatch::size;
-        int i = 0;
-        for (; i + L <= n; i += L) {
-            alignas(xsimd::default_arch::alignment()) float u[L], v[L];
-            for (int l = 0; l < L; ++l) u[l] = uv[i + l].x, v[l] = uv[i + l].y;
-            alignas(xsimd::default_arch::alignment()) float out[9][L];
-            evaluateAt(FloatBatch::load_aligned(u), FloatBatch::load_aligned(v), out);
-            for (int l = 0; l < L; ++l) {
-                P[i + l] = Vec3(out[0][l], out[1][l], out[2][l]);
-                if (dPdu) dPdu[i + l] = Vec3(out[3][l], out[4][l], out[5][l]);
-                if (dPdv) dPdv[i + l] = Vec3(out[6][l], out[7][l], out[8][l]);
-            }
-        }
-        for (; i < n; ++i) {
-            float out[9][1];
-            evaluateAt(uv[i].x, uv[i].y, out);
-            P[i] = Vec3(out[0][0], out[1][0], out[2][0]);
-            if (dPdu) dPdu[i] = Vec3(out[3][0], out[4][0], out[5][0]);
-            if (dPdv) dPdv[i] = Vec3(out[6][0], out[7][0], out[8][0]);
-        }
+        // Positions alone skip the derivatives' sums (the positions' are the same either way).
+        if (dPdu || dPdv)
+            evaluateAll<true>(n, uv, P, dPdu, dPdv);
+        else
+            evaluateAll<false>(n, uv, P, dPdu, dPdv);
     }
     void interpolateVertex(const Primvar &var, int n, const Vec2 *uv, float *out) const override {
         int comps = var.decl.components();
@@ -85,8 +68,33 @@ class BicubicPatch : public Shape {
 
   private:
     using FloatBatch = xsimd::batch<float>;
+    template <bool Derivs>
+    void evaluateAll(int n, const Vec2 *uv, Vec3 *P, Vec3 *dPdu, Vec3 *dPdv) const {
+        // Points a batch at a time, then the rest one by one: the same products and sums in
+        // the same order per lane, so a point does not depend on its batch.
+        constexpr int L = FloatBatch::size;
+        int i = 0;
+        for (; i + L <= n; i += L) {
+            alignas(xsimd::default_arch::alignment()) float u[L], v[L];
+            for (int l = 0; l < L; ++l) u[l] = uv[i + l].x, v[l] = uv[i + l].y;
+            alignas(xsimd::default_arch::alignment()) float out[9][L];
+            evaluateAt<Derivs>(FloatBatch::load_aligned(u), FloatBatch::load_aligned(v), out);
+            for (int l = 0; l < L; ++l) {
+                P[i + l] = Vec3(out[0][l], out[1][l], out[2][l]);
+                if (dPdu) dPdu[i + l] = Vec3(out[3][l], out[4][l], out[5][l]);
+                if (dPdv) dPdv[i + l] = Vec3(out[6][l], out[7][l], out[8][l]);
+            }
+        }
+        for (; i < n; ++i) {
+            float out[9][1];
+            evaluateAt<Derivs>(uv[i].x, uv[i].y, out);
+            P[i] = Vec3(out[0][0], out[1][0], out[2][0]);
+            if (dPdu) dPdu[i] = Vec3(out[3][0], out[4][0], out[5][0]);
+            if (dPdv) dPdv[i] = Vec3(out[6][0], out[7][0], out[8][0]);
+        }
+    }
     // P, dP/du and dP/dv at (u, v), component by component (F: float or a batch of floats).
-    template <typename F, int L>
+    template <bool Derivs, typename F, int L>
     void evaluateAt(F u, F v, float (&out)[9][L]) const {
         F wu[4], dwu[4], wv[4], dwv[4];
         ub_.weights(u, wu, dwu);
@@ -96,15 +104,18 @@ class BicubicPatch : public Shape {
         for (int j = 0; j < 4; ++j)
             for (int k = 0; k < 4; ++k) {
                 const Vec3 &c = p_[j * 4 + k];
-                const F a = wv[j] * wu[k], b = wv[j] * dwu[k], d = dwv[j] * wu[k];
+                const F a = wv[j] * wu[k];
+                for (int x = 0; x < 3; ++x) p[x] += a * c[x];
+                if (!Derivs) continue;
+                const F b = wv[j] * dwu[k], d = dwv[j] * wu[k];
                 for (int x = 0; x < 3; ++x) {
-                    p[x] += a * c[x];
                     du[x] += b * c[x];
                     dv[x] += d * c[x];
                 }
             }
         for (int x = 0; x < 3; ++x) {
             store(p[x], out[x]);
+            if (!Derivs) continue;
             store(du[x], out[3 + x]);
             store(dv[x], out[6 + x]);
         }
