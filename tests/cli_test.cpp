@@ -89,7 +89,9 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
         std::string json((std::istreambuf_iterator<char>(s)), {});
         size_t at = json.find("\"at_start\": ");
         REQUIRE(at != std::string::npos);
-        CHECK(std::stoull(json.substr(at + 12)) < (40u << 20));  // OIIO's alone are 125 MB
+        // OIIO's libraries alone are 125 MB; without them a release build starts at 8 MB and
+        // a sanitizer build at about 42 MB (its shadow memory and allocator).
+        CHECK(std::stoull(json.substr(at + 12)) < (64u << 20));
         // --resume reads the finished frame's fingerprint without it, and leaves the frame be.
         auto written = fs::last_write_time(scratch() / file);
         Run again =
