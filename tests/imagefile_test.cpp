@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <filesystem>
@@ -122,6 +123,24 @@ TEST_CASE("native OpenEXR: half and float channels, the crop window and the attr
     CHECK(header.attributes.findFloats("worldtocamera", 16) != nullptr);
     CHECK(header.attributes.findFloats("worldtoscreen", 16) != nullptr);
     CHECK(header.attributes.ints.at("penumbra:frame") == 7);
+}
+
+TEST_CASE("native OpenEXR: the same bytes whatever threads compress it, and its pixels") {
+    // 64 rows: four zip chunks of 16 rows, so that two threads share them.
+    Image image = testImage(40, 64, {"R", "G", "B", "A"}, PixelType::Float);
+    image.attributes.text["compression"] = "zip";
+    std::vector<std::string> bytes;
+    for (int threads : {1, 2, 3}) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+        std::string path = (scratch() / ("threads" + std::to_string(threads) + ".exr")).string();
+        REQUIRE(writeImageFile(path, "openexr", image) == "");
+        std::ifstream in(path, std::ios::binary);
+        bytes.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        CHECK(oiioRead(path).pixels == image.pixels);
+    }
+    CHECK(bytes[0].size() > 1000);
+    CHECK(bytes[1] == bytes[0]);
+    CHECK(bytes[2] == bytes[0]);
 }
 
 TEST_CASE("native PNG matches OIIO's PNG writer to the bit, alpha divided out, text kept") {

@@ -3,8 +3,10 @@
 #include "renderer/rib/lexer.h"
 #include "renderer/rib/parser.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 
 using namespace penumbra;
 
@@ -12,6 +14,29 @@ namespace {
 
 std::vector<Token> lex(const std::string &text) {
     Lexer lexer(text, "t.rib");
+    std::vector<Token> out;
+    for (Token t = lexer.next(); t.kind != Token::End; t = lexer.next()) out.push_back(t);
+    return out;
+}
+
+// A stream handing out `step` bytes per read, so that tokens straddle refills.
+class Trickle : public RibStream {
+  public:
+    Trickle(std::string text, size_t step) : text_(std::move(text)), step_(step) {}
+    size_t read(char *dst, size_t n) override {
+        size_t k = std::min({n, step_, text_.size() - at_});
+        std::memcpy(dst, text_.data() + at_, k);
+        at_ += k;
+        return k;
+    }
+
+  private:
+    std::string text_;
+    size_t step_, at_ = 0;
+};
+
+std::vector<Token> lexStream(const std::string &text, size_t step) {
+    Lexer lexer(std::make_unique<Trickle>(text, step), "t.rib");
     std::vector<Token> out;
     for (Token t = lexer.next(); t.kind != Token::End; t = lexer.next()) out.push_back(t);
     return out;
@@ -49,15 +74,41 @@ TEST_CASE("lexer numbers round exactly as strtod rounds them, signs and extremes
     const char *numbers[] = {"0.1",   "-.5",     "+3",           "+.25",   "5.",
                              "1e-40", "-1e-320", "3.4028234e38", "1E+2",   "0.30000000000000004",
                              "7e-46", "-0",      "123456789012", "2.5e-1", "16777217"};
-    for (const char *text : numbers) {
-        auto t = lex(text);
-        REQUIRE(t.size() == 1);
-        CHECK(t[0].number == std::strtod(text, nullptr));
-        CHECK(std::signbit(t[0].number) == (text[0] == '-'));
-    }
+    // Alone (read at the end of the text) and followed by a space (read where it lies).
+    for (std::string tail : {"", " "})
+        for (const char *text : numbers) {
+            auto t = lex(text + tail);
+            REQUIRE(t.size() == 1);
+            CHECK(t[0].number == std::strtod(text, nullptr));
+            CHECK(std::signbit(t[0].number) == (text[0] == '-'));
+        }
     // Too large for a float, or no number at all, even where a prefix would parse.
-    for (const char *bad : {"3.5e38", "1e400", "-", "1e", "+-1", "1.5.2", "--2", "1e+"})
-        CHECK_THROWS_AS(lex(bad), RibError);
+    for (std::string tail : {"", " "})
+        for (const char *bad : {"3.5e38", "1e400", "-", "1e", "+-1", "1.5.2", "--2", "1e+"})
+            CHECK_THROWS_AS(lex(bad + tail), RibError);
+}
+
+TEST_CASE("lexer tokens are the same however the stream splits the bytes") {
+    const std::string text =
+        "Patch \"bicubic\" \"P\" [0.125 -1.5e+1 3 .25 16777217]\n"
+        "# a comment 1 2 3\nAttributeBegin Translate 0 0 -2.5e-3\n"
+        "Sphere 1 -1 1 360 AttributeEnd\n";
+    const std::vector<Token> whole = lex(text);
+    REQUIRE(whole.size() == 21);
+    for (size_t step : {1, 2, 3, 5, 7, 64}) {
+        const std::vector<Token> split = lexStream(text, step);
+        REQUIRE(split.size() == whole.size());
+        for (size_t i = 0; i < whole.size(); ++i) {
+            CHECK(split[i].kind == whole[i].kind);
+            CHECK(split[i].number == whole[i].number);
+            CHECK(split[i].text == whole[i].text);
+            CHECK(split[i].line == whole[i].line);
+        }
+    }
+    // A name longer than the limit is an error whether it lies in one chunk or across several.
+    const std::string longName(300, 'N');
+    CHECK_THROWS_AS(lex(longName + " 1"), RibError);
+    CHECK_THROWS_AS(lexStream(longName + " 1", 7), RibError);
 }
 
 TEST_CASE("lexer errors carry the line of the fault") {

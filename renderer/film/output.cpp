@@ -9,6 +9,8 @@
 #include <glm/gtc/type_ptr.hpp>
 #include <sstream>
 
+#include <tbb/parallel_for.h>
+
 #include "renderer/image/imagefile.h"
 #include "renderer/util/random.h"
 
@@ -197,7 +199,8 @@ void writeImage(const std::string &name, const std::string &format, const std::s
 
     std::vector<float> &pixels = image.pixels;
     pixels.resize(size_t(w) * h * nch);
-    for (int y = 0; y < h; ++y)
+    // Rows in parallel: the frame's threads are idle, and each pixel's dither is its own.
+    tbb::parallel_for(0, h, [&](int y) {
         for (int x = 0; x < w; ++x) {
             int fx = rect.x0 + x, fy = rect.y0 + y;
             const float *p = film.pixel(fx, fy);
@@ -224,6 +227,7 @@ void writeImage(const std::string &name, const std::string &format, const std::s
                 pixels[(size_t(y) * w + x) * nch + c] = v;
             }
         }
+    });
 
     write(name, format, image, where);
 }

@@ -10,9 +10,11 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfTestFile.h>
+#include <OpenEXR/ImfThreading.h>
 #include <OpenEXR/ImfVecAttribute.h>
 
 #include <Imath/half.h>
+#include <tbb/global_control.h>
 
 #include <exception>
 
@@ -103,7 +105,13 @@ std::string writeExr(const std::string &path, const Image &image) {
             else if (value.size() == 1)
                 header.insert(exrName(name), Imf::FloatAttribute(value[0]));
         }
-        Imf::OutputFile out(path.c_str(), header);
+        // Chunks compress on OpenEXR's threads, as many as the frame may use: while a frame is
+        // written its bucket threads are idle (none: the caller compresses them itself).
+        int threads =
+            int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+        int pool = threads > 1 ? threads : 0;
+        if (Imf::globalThreadCount() != pool) Imf::setGlobalThreadCount(pool);
+        Imf::OutputFile out(path.c_str(), header, pool);
         out.setFrameBuffer(frame);
         out.writePixels(h);
         return "";

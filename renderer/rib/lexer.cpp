@@ -88,6 +88,32 @@ void Lexer::fail(const std::string &message) const { throw RibError({file_, line
 static bool isNameStart(int c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
 }
+static bool isNameChar(int c) { return isNameStart(c) || (c >= '0' && c <= '9'); }
+static bool isNumberChar(int c) {
+    return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
+}
+
+double Lexer::numberValue(std::string_view number) const {
+    // from_chars rounds as strtod does, several times faster; strtod keeps the cases it
+    // reads differently (a leading '+', out of range).
+    const char *first = number.data(), *last = first + number.size();
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(first, last, v);
+    if (number[0] == '+' || ec != std::errc() || ptr != last) {
+        std::string text(number);  // strtod wants a terminated string
+        char *stop = nullptr;
+        errno = 0;
+        v = std::strtod(text.c_str(), &stop);
+        if (stop == text.c_str() || size_t(stop - text.c_str()) != text.size())
+            fail("malformed number \"" + text.substr(0, 64) + "\"");
+        if (errno == ERANGE && std::abs(v) > 1.0) fail("number out of range \"" + text + "\"");
+    }
+    if (!std::isfinite(v)) fail("number is not finite \"" + std::string(number) + "\"");
+    // Every number becomes a float: larger ones would turn into infinities there.
+    if (std::abs(v) > std::numeric_limits<float>::max())
+        fail("number out of float range \"" + std::string(number) + "\"");
+    return v;
+}
 
 Token Lexer::next() {
     for (int c = peek(); c >= 0; c = peek()) {
@@ -149,39 +175,33 @@ Token Lexer::next() {
         return tok;
     }
     if ((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.') {
-        std::string number;
-        auto numberChar = [](int d) {
-            return (d >= '0' && d <= '9') || d == '+' || d == '-' || d == '.' || d == 'e' ||
-                   d == 'E';
-        };
-        while (numberChar(peek())) {
-            number += char(get());
-            if (number.size() > 512) fail("malformed number \"" + number.substr(0, 64) + "...\"");
-        }
-        // from_chars rounds as strtod does, several times faster; strtod keeps the cases it
-        // reads differently (a leading '+', out of range).
-        const char *first = number.data(), *last = first + number.size();
-        double v = 0;
-        auto [ptr, ec] = std::from_chars(first, last, v);
-        if (number[0] == '+' || ec != std::errc() || ptr != last) {
-            char *stop = nullptr;
-            errno = 0;
-            v = std::strtod(number.c_str(), &stop);
-            if (stop == number.c_str() || size_t(stop - number.c_str()) != number.size())
-                fail("malformed number \"" + number.substr(0, 64) + "\"");
-            if (errno == ERANGE && std::abs(v) > 1.0)
-                fail("number out of range \"" + number + "\"");
-        }
-        if (!std::isfinite(v)) fail("number is not finite \"" + number + "\"");
-        // Every number becomes a float: larger ones would turn into infinities there.
-        if (std::abs(v) > std::numeric_limits<float>::max())
-            fail("number out of float range \"" + number + "\"");
         tok.kind = Token::Number;
-        tok.number = v;
+        // A number wholly inside the chunk is read where it lies; one across a refill is copied.
+        const char *last = cur_;
+        while (last < end_ && isNumberChar((unsigned char)*last)) ++last;
+        if (last < end_ && last - cur_ <= MaxNumberBytes) {
+            tok.number = numberValue(std::string_view(cur_, size_t(last - cur_)));
+            cur_ = last;
+            return tok;
+        }
+        std::string number;
+        while (isNumberChar(peek())) {
+            number += char(get());
+            if (number.size() > MaxNumberBytes)
+                fail("malformed number \"" + number.substr(0, 64) + "...\"");
+        }
+        tok.number = numberValue(number);
         return tok;
     }
     if (isNameStart(c)) {
         tok.kind = Token::Name;
+        const char *last = cur_;
+        while (last < end_ && isNameChar((unsigned char)*last)) ++last;
+        if (last < end_ && last - cur_ <= 256) {
+            tok.text.assign(cur_, last);
+            cur_ = last;
+            return tok;
+        }
         while (peek() >= 0 && (isNameStart(peek()) || (peek() >= '0' && peek() <= '9'))) {
             tok.text += char(get());
             if (tok.text.size() > 256)

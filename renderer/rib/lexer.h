@@ -44,6 +44,9 @@ class Lexer {
 
   private:
     [[noreturn]] void fail(const std::string &message) const;
+    static constexpr long MaxNumberBytes = 512;
+    // A number's text as a double, or a RibError: malformed, out of float range, not finite.
+    double numberValue(std::string_view number) const;
     // The next byte (-1 at the end), refilling the chunk from the stream when it runs out.
     int peek() { return cur_ < end_ || refill() ? (unsigned char)*cur_ : -1; }
     int get() { return cur_ < end_ || refill() ? (unsigned char)*cur_++ : -1; }
