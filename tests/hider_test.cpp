@@ -1,7 +1,11 @@
 // The hiding stage through its public header alone: micropolygons and samples in, coverage out.
 #include <catch2/catch.hpp>
 
+#include "renderer/hider/coverage.h"
 #include "renderer/hider/hider.h"
+#include "renderer/hider/testing.h"
+#include "renderer/util/keys.h"
+#include "renderer/util/random.h"
 
 using namespace penumbra;
 
@@ -159,4 +163,61 @@ TEST_CASE("the occlusion depth is the farthest opaque depth the samples in a bou
     CHECK(h.occlusionDepth(left) == 2);
     // A bound that holds no sample of the set.
     CHECK(h.occlusionDepth(Bounds2f{Vec2(20.0f), Vec2(30.0f)}) == -Infinity);
+}
+
+TEST_CASE("every sample that sees a moving or defocused micropolygon finds it") {
+    // Against a test of every sample of the bucket with the hider's own per-sample operations:
+    // the interval and lens bounds, and the gathers four lanes at once, skip only samples that
+    // cannot see it. 2x2, 3x3 (partial batches) and 4x4 samples per pixel.
+    Rng rng(11);
+    int hits = 0;
+    for (int n : {2, 3, 4})
+        for (int effects : {1, 2, 3}) {
+            const bool motion = effects & 1, lens = effects & 2;
+            const SampleSet S = test::makeSamples(48, 40, n, motion, lens, uint64_t(n));
+            HiderSettings hs;
+            hs.depthOfField = lens;
+            hs.invFocalDistance = 0.5f;
+            hs.lensScaleX = hs.lensScaleY = lens ? 6.0f : 0.0f;
+            for (int trial = 0; trial < 16; ++trial) {
+                const float x = 6 + 34 * rng.uniform(), y = 6 + 26 * rng.uniform(),
+                            size = 0.2f + 3 * rng.uniform();
+                const float dx = motion ? 24 * (rng.uniform() - 0.5f) : 0,
+                            dy = motion ? 16 * (rng.uniform() - 0.5f) : 0;
+                test::MovingQuad q(
+                    motion ? std::vector<float>{0, 1} : std::vector<float>{0},
+                    motion ? std::vector<Vec4>{Vec4(x, y, x + size, y + size),
+                                               Vec4(x + dx, y + dy, x + dx + size, y + dy + size)}
+                           : std::vector<Vec4>{Vec4(x, y, x + size, y + size)},
+                    1);
+                // Corners on both sides of the focal plane (z = 2), at depths of their own.
+                for (auto &key : q.keys)
+                    for (Vec3 &p : key) p.z = 1 + 3 * rng.uniform();
+                const MicroGrid g = q.grid();
+                Hider h(hs, S);
+                h.insert(g);
+                h.resolve();
+                int wrong = 0;
+                for (size_t s = 0; s < S.size(); ++s) {
+                    int k = 0;
+                    float f = 0;
+                    findKey(g.keyTimes, S.time[s], &k, &f);
+                    const int k1 = std::min(k + 1, int(g.keyTimes.size()) - 1);
+                    Vec3 v[4];
+                    for (int c = 0; c < 4; ++c) {
+                        v[c] = lerp(g.positions[size_t(k)][c], g.positions[size_t(k1)][c], f);
+                        const float w = hs.invFocalDistance - 1 / v[c].z;
+                        v[c].x += S.lensU[s] * hs.lensScaleX * w;
+                        v[c].y += S.lensV[s] * hs.lensScaleY * w;
+                    }
+                    const bool sees = insideQuad(Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3]),
+                                                 Vec2(S.x[s], S.y[s]));
+                    hits += sees;
+                    wrong += sees != (h.alpha(s) > 0);
+                }
+                INFO("n " << n << " motion " << motion << " lens " << lens << " trial " << trial);
+                CHECK(wrong == 0);
+            }
+        }
+    CHECK(hits > 2000);  // the quads were seen: the comparison is not vacuous
 }

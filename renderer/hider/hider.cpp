@@ -328,37 +328,77 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             }
         }
     };
+    // Gathers those of samples first .. first + count - 1 that `keep` lets through and that the
+    // depth test cannot skip, lanes at once (keep(s) decides samples s .. s + SampleLanes - 1);
+    // `one(s)`, keep's scalar form, takes the bucket's last samples, past which no lane can read.
+    const FloatBatch nearest(zmin);
+    auto gatherLanes = [&](size_t first, size_t count, auto &&keep, auto &&one)
+        __attribute__((always_inline)) {
+        auto take = [&](size_t s, size_t n) __attribute__((always_inline)) {
+            auto k = keep(s);
+            if (earlyZ) k = k & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[s]));
+            for (unsigned lanes = laneMask(k) & ((1u << n) - 1); lanes; lanes &= lanes - 1)
+                todo.push_back(uint32_t(s + unsigned(std::countr_zero(lanes))));
+        };
+        const size_t end = first + count;
+        size_t s = first;
+        for (; s + SampleLanes <= end; s += SampleLanes) take(s, SampleLanes);
+        if (s == end) return;
+        if (s + SampleLanes <= S.size())
+            take(s, end - s);
+        else
+            for (; s < end; ++s)
+                if (one(s)) gather(s);
+    };
+    // Lanes inside bound b.
+    auto insideLanes = [&](const Bounds2f &b) {
+        return [
+            &S, loX = FloatBatch(b.lo.x), hiX = FloatBatch(b.hi.x), loY = FloatBatch(b.lo.y),
+            hiY = FloatBatch(b.hi.y)
+        ](size_t s) __attribute__((always_inline)) {
+            const FloatBatch x = FloatBatch::load_unaligned(&S.x[s]),
+                             y = FloatBatch::load_unaligned(&S.y[s]);
+            return (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
+        };
+    };
+    // Lanes inside bound b shifted by their own lens positions (shiftedBound's operations).
+    const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY), lensLo(wlo),
+        lensHi(whi);
+    auto shiftedLanes = [&](const Bounds2f &b) {
+        // By value: the batches stay in registers while gathering writes memory.
+        return [
+            &S, scaleX, scaleY, lensLo, lensHi, loX = FloatBatch(b.lo.x), hiX = FloatBatch(b.hi.x),
+            loY = FloatBatch(b.lo.y), hiY = FloatBatch(b.hi.y)
+        ](size_t s) __attribute__((always_inline)) {
+            const FloatBatch u = FloatBatch::load_unaligned(&S.lensU[s]) * scaleX,
+                             v = FloatBatch::load_unaligned(&S.lensV[s]) * scaleY;
+            const FloatBatch x = FloatBatch::load_unaligned(&S.x[s]),
+                             y = FloatBatch::load_unaligned(&S.y[s]);
+            return (x >= loX + xsimd::min(u * lensLo, u * lensHi)) &
+                   (x <= hiX + xsimd::max(u * lensLo, u * lensHi)) &
+                   (y >= loY + xsimd::min(v * lensLo, v * lensHi)) &
+                   (y <= hiY + xsimd::max(v * lensLo, v * lensHi));
+        };
+    };
     if (Lens && !Moving) {
         // Defocus: each sample of the pixels the widened bound touches against the bound shifted
-        // by its own lens position (tighter than one bound per lens stratum), four lanes at once
-        // (shiftedBound's operations per lane).
-        const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y), nearest(zmin);
-        const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY), lo(wlo),
-            hi(whi);
-        const size_t batched = size_t(N) / SampleLanes * SampleLanes;
-        forPixels(full, [&](size_t base) {
-            for (size_t s = base; s < base + batched; s += SampleLanes) {
-                const FloatBatch u = FloatBatch::load_unaligned(&S.lensU[s]) * scaleX,
-                                 v = FloatBatch::load_unaligned(&S.lensV[s]) * scaleY;
-                const FloatBatch x = FloatBatch::load_unaligned(&S.x[s]),
-                                 y = FloatBatch::load_unaligned(&S.y[s]);
-                auto keep = (x >= loX + xsimd::min(u * lo, u * hi)) &
-                            (x <= hiX + xsimd::max(u * lo, u * hi)) &
-                            (y >= loY + xsimd::min(v * lo, v * hi)) &
-                            (y <= hiY + xsimd::max(v * lo, v * hi));
-                if (earlyZ) keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[s]));
-                for (unsigned lanes = laneMask(keep); lanes; lanes &= lanes - 1)
-                    todo.push_back(uint32_t(s + unsigned(std::countr_zero(lanes))));
-            }
-            for (size_t s = base + batched; s < base + N; ++s)
-                if (inside(shiftedBound(box, s), s)) gather(s);
-        });
+        // by its own lens position (tighter than one bound per lens stratum).
+        const auto keep = shiftedLanes(box);
+        forPixels(
+            full, [&](size_t base) __attribute__((always_inline)) {
+                gatherLanes(base, size_t(N), keep,
+                            [&](size_t t) { return inside(shiftedBound(box, t), t); });
+            });
         testThroughLens();
     } else if (Moving) {
         // Motion: cut the shutter into intervals with their own, tighter bounds. Samples are
         // time-sorted in each pixel, so an interval is a run of sample indices.
         float extent = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
-        int intervals = std::clamp(int(extent / 2), 1, N);
+        // An interval's samples are gathered lanes at once, so each keeps at least half a batch
+        // of them, or a whole one through a lens (whose wider bounds gain less from more
+        // intervals): measured on the benchmark and corpus scenes.
+        const int most = std::max(1, (Lens ? N : 2 * N) / int(SampleLanes));
+        int intervals = std::clamp(int(extent / 2), 1, most);
         float dur = S.shutterClose - S.shutterOpen;
         // The bound of a stretch of the shutter: positions at its ends and at any key inside.
         // Between keys a vertex moves on a line in camera space, so on a line in raster space
@@ -433,16 +473,20 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 Bounds2f all = b;
                 all.lo -= coc;
                 all.hi += coc;
-                forPixels(all, [&](size_t base) {
-                    for (int si = s0; si < s1; ++si)
-                        if (inside(shiftedBound(b, base + si), base + si)) gather(base + si);
-                });
+                const auto keep = shiftedLanes(b);
+                forPixels(
+                    all, [&](size_t base) __attribute__((always_inline)) {
+                        gatherLanes(base + size_t(s0), size_t(s1 - s0), keep,
+                                    [&](size_t t) { return inside(shiftedBound(b, t), t); });
+                    });
                 continue;
             }
-            forPixels(b, [&](size_t base) {
-                for (int si = s0; si < s1; ++si)
-                    if (inside(b, base + si)) gather(base + si);
-            });
+            const auto keep = insideLanes(b);
+            forPixels(
+                b, [&](size_t base) __attribute__((always_inline)) {
+                    gatherLanes(base + size_t(s0), size_t(s1 - s0), keep,
+                                [&](size_t t) { return inside(b, t); });
+                });
         }
         testMoving();
     } else {
