@@ -99,6 +99,40 @@ TEST_CASE(
     for (int px = 0; px < 48; ++px) CHECK(a[px] == Approx(px >= 10 && px < 14 ? 1 : 0));
 }
 
+TEST_CASE(
+    "a still scene under an open shutter renders the closed shutter's pixels to the bit, in "
+    "both hiders") {
+    HiderKind hider = GENERATE(HiderKind::Hidden, HiderKind::RayTrace);
+    INFO(test::hiderName(hider));
+    // A still scene's samples carry no times (nothing could use them), so nothing changes.
+    auto scene = [](const std::string &shutter, const std::string &place) {
+        return test::orthoHeader(40, 24, 4, "gaussian 2 2") + shutter +
+               "WorldBegin\nSurface \"matte\"\nLightSource \"distantlight\" 1\n"
+               "AttributeBegin\n" +
+               place +
+               "Sphere 7.2 -7.2 7.2 360\nAttributeEnd\n"
+               "Polygon \"P\" [1.5 1.5 8  13.5 2.5 8  12 20.5 8]\nWorldEnd\n";
+    };
+    auto pixels = [](const FrameResult &r) {
+        const Film &f = *r.film;
+        std::vector<float> out;
+        for (int y = 0; y < f.height(); ++y)
+            for (int x = 0; x < f.width(); ++x)
+                out.insert(out.end(), f.pixel(x, y), f.pixel(x, y) + f.floatsPerPixel());
+        return out;
+    };
+    const std::string still = "Translate 20.3 11.7 6\n";
+    const std::vector<float> closed = pixels(render(scene("Shutter 0 0\n", still), hider));
+    CHECK(pixels(render(scene("Shutter 0 1\n", still), hider)) == closed);
+    float sum = 0;
+    for (float v : closed) sum += v;
+    CHECK(sum > 100);  // the sphere and the polygon are there
+    // The same shutter with the sphere moving: now the samples' times matter.
+    const std::string moving =
+        "MotionBegin [0 1]\nTranslate 20.3 11.7 6\nTranslate 24.3 11.7 6\nMotionEnd\n";
+    CHECK(pixels(render(scene("Shutter 0 1\n", moving), hider)) != closed);
+}
+
 TEST_CASE("Shutter with open after close is a FILE:LINE error") {
     CHECK(test::parseErrorAt("Format 8 8 1\nShutter 2 1\nWorldBegin\nWorldEnd\n") == "test.rib:2");
 }

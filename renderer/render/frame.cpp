@@ -1,5 +1,7 @@
 #include "renderer/render/frame.h"
 
+#include <algorithm>
+
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -137,6 +139,11 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
             placeInView(p, camera.cameraFromWorld, options.shutterOpen, options.shutterClose));
     }
     sampling = sampleSettings(options, camera, settings.seed, scene.frame, diagnostics);
+    // Samples carry times only when something in view moves (the camera moves all): a still
+    // scene under an open shutter renders as with a closed one, and pays nothing for it.
+    sampling.motion =
+        sampling.motion && std::any_of(primitives.begin(), primitives.end(),
+                                       [](const ViewPrimitive &p) { return p.isMoving(); });
     if (pass.writeDisplays)
         for (const DisplaySpec &d : options.displays)
             if (isDeepDisplayType(d.type)) film.keepDeepSamples(sampling.perPixel());
