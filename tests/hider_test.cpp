@@ -184,12 +184,18 @@ TEST_CASE("every sample that sees a moving or defocused micropolygon finds it") 
                             size = 0.2f + 3 * rng.uniform();
                 const float dx = motion ? 24 * (rng.uniform() - 0.5f) : 0,
                             dy = motion ? 16 * (rng.uniform() - 0.5f) : 0;
-                test::MovingQuad q(
-                    motion ? std::vector<float>{0, 1} : std::vector<float>{0},
-                    motion ? std::vector<Vec4>{Vec4(x, y, x + size, y + size),
-                                               Vec4(x + dx, y + dy, x + dx + size, y + dy + size)}
-                           : std::vector<Vec4>{Vec4(x, y, x + size, y + size)},
-                    1);
+                // Two keys, or three (a turn at 0.4: lanes then take corners from different keys).
+                std::vector<float> times{0};
+                std::vector<Vec4> rects{Vec4(x, y, x + size, y + size)};
+                if (motion && trial % 2) {
+                    times.push_back(0.4f);
+                    rects.push_back(Vec4(x + dx, y, x + dx + size, y + size));
+                }
+                if (motion) {
+                    times.push_back(1);
+                    rects.push_back(Vec4(x + dx, y + dy, x + dx + size, y + dy + size));
+                }
+                test::MovingQuad q(times, rects, 1);
                 // Corners on both sides of the focal plane (z = 2), at depths of their own.
                 for (auto &key : q.keys)
                     for (Vec3 &p : key) p.z = 1 + 3 * rng.uniform();

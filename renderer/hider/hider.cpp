@@ -199,7 +199,6 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             for (int px = px0; px <= px1; ++px)
                 if (size_t p = S.pixelIndex(px, py); S.isActive(p)) visit(p * N);
     };
-
     // The bound shifted by sample s's own lens position: a vertex at depth z moves by
     // lensU * lensScaleX * w(z), and w(z) lies in [wlo, whi] (rounding keeps that order).
     auto shiftedBound = [&](const Bounds2f &b, size_t s) {
@@ -279,24 +278,33 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             f[SampleLanes], out[4][3][SampleLanes];
         for (size_t k = 0; k < todo.size(); k += SampleLanes) {
             const size_t n = load(k);
+            int laneKey[SampleLanes];
+            bool oneKey = true;  // always so with two keys: the corners are the same in every lane
             for (size_t l = 0; l < SampleLanes; ++l) {
-                int key;
-                findKey(g.keyTimes, S.time[todo[k + std::min(l, n - 1)]], &key, &f[l]);
-                const int key1 = std::min(key + 1, keys - 1);
-                for (int c = 0; c < 4; ++c)
-                    for (int x = 0; x < 3; ++x) {
-                        a[c][x][l] = P[key][idx[c]][x];
-                        d[c][x][l] = P[key1][idx[c]][x];
-                    }
+                findKey(g.keyTimes, S.time[todo[k + std::min(l, n - 1)]], &laneKey[l], &f[l]);
+                oneKey = oneKey && laneKey[l] == laneKey[0];
             }
+            if (!oneKey)
+                for (size_t l = 0; l < SampleLanes; ++l) {
+                    const int key = laneKey[l], key1 = std::min(key + 1, keys - 1);
+                    for (int c = 0; c < 4; ++c)
+                        for (int x = 0; x < 3; ++x) {
+                            a[c][x][l] = P[key][idx[c]][x];
+                            d[c][x][l] = P[key1][idx[c]][x];
+                        }
+                }
+            const int key = laneKey[0], key1 = std::min(key + 1, keys - 1);
             const FloatBatch t = FloatBatch::load_aligned(f);
             FloatBatch px[4], py[4];
             auto front = FloatBatch::batch_bool_type(true);
             for (int c = 0; c < 4; ++c) {
                 FloatBatch p[3];
                 for (int x = 0; x < 3; ++x) {
-                    const FloatBatch lo = FloatBatch::load_aligned(a[c][x]);
-                    p[x] = lo + (FloatBatch::load_aligned(d[c][x]) - lo) * t;
+                    const FloatBatch lo = oneKey ? FloatBatch(P[key][idx[c]][x])
+                                                 : FloatBatch::load_aligned(a[c][x]),
+                                     hi = oneKey ? FloatBatch(P[key1][idx[c]][x])
+                                                 : FloatBatch::load_aligned(d[c][x]);
+                    p[x] = lo + (hi - lo) * t;
                 }
                 if (cam) {
                     // The projection of RasterProjection, lane by lane.
