@@ -307,13 +307,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     p[x] = lo + (hi - lo) * t;
                 }
                 if (cam) {
-                    // The projection of RasterProjection, lane by lane.
                     front = front & !(p[2] < FloatBatch(proj.eyeEpsilon));
-                    FloatBatch sx = p[0] * FloatBatch(proj.screenScale),
-                               sy = p[1] * FloatBatch(proj.screenScale);
-                    if (proj.perspective) sx = sx / p[2], sy = sy / p[2];
-                    p[0] = (sx - FloatBatch(proj.left)) * FloatBatch(proj.rasterPerScreenX);
-                    p[1] = (FloatBatch(proj.top) - sy) * FloatBatch(proj.rasterPerScreenY);
+                    proj.project(p[0], p[1], p[2]);
                 }
                 if (Lens) {
                     const FloatBatch w = FloatBatch(settings_.invFocalDistance) - 1.0f / p[2];

@@ -35,10 +35,18 @@ struct RasterProjection {
     bool perspective = true;
     float eyeEpsilon = 1e-7f;  // nearer than this a vertex cannot be projected
     float screenScale = 1, left = -1, top = 1, rasterPerScreenX = 1, rasterPerScreenY = 1;
-    Vec3 operator()(const Vec3 &p) const {
-        float sx = p.x * screenScale, sy = p.y * screenScale;
-        if (perspective) sx /= p.z, sy /= p.z;
-        return Vec3((sx - left) * rasterPerScreenX, (top - sy) * rasterPerScreenY, p.z);
+    // x and y of camera-space (x, y, z) to raster space, in place; F is float or a batch of
+    // floats (the hider projects samples lanes at once with the same operations).
+    template <typename F>
+    void project(F &x, F &y, const F &z) const {
+        F sx = x * F(screenScale), sy = y * F(screenScale);
+        if (perspective) sx = sx / z, sy = sy / z;
+        x = (sx - F(left)) * F(rasterPerScreenX);
+        y = (F(top) - sy) * F(rasterPerScreenY);
+    }
+    Vec3 operator()(Vec3 p) const {
+        project(p.x, p.y, p.z);
+        return p;
     }
 };
 
