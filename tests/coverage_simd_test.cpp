@@ -140,3 +140,34 @@ TEST_CASE("the batched inverse bilinear map gives the scalar one's (u, v), to th
     CHECK(linear > 500);
     CHECK(quadratic > 1000);
 }
+
+TEST_CASE("the batched inverse bilinear map with each lane's own corners gives the scalar one's") {
+    // Lanes hold different quads (a micropolygon as each sample's time or lens saw it): each
+    // lane's (u, v) equals the scalar map of its own quad, to the bit.
+    Rng rng(23);
+    auto f = [&](float lo, float hi) { return lo + (hi - lo) * rng.uniform(); };
+    int wrong = 0;
+    for (int t = 0; t < 1000; ++t) {
+        alignas(xsimd::default_arch::alignment()) float cx[4][SampleLanes], cy[4][SampleLanes],
+            x[SampleLanes], y[SampleLanes], u[SampleLanes], v[SampleLanes];
+        Vec2 q[SampleLanes][4];
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            for (Vec2 &p : q[l]) p = Vec2(f(0, 2), f(0, 2));
+            if ((t + l) % 3 == 0) q[l][3] = q[l][1] + q[l][2] - q[l][0];  // linear branch
+            if ((t + l) % 7 == 0) q[l][3] = q[l][2];                      // collapsed edge
+            for (int c = 0; c < 4; ++c) cx[c][l] = q[l][c].x, cy[c][l] = q[l][c].y;
+            const Vec2 s = l == 0 ? q[l][t % 4] : Vec2(f(-1, 3), f(-1, 3));
+            x[l] = s.x, y[l] = s.y;
+        }
+        FloatBatch px[4], py[4], bu, bv;
+        for (int c = 0; c < 4; ++c)
+            px[c] = FloatBatch::load_aligned(cx[c]), py[c] = FloatBatch::load_aligned(cy[c]);
+        InverseBilinear(px, py)(FloatBatch::load_aligned(x), FloatBatch::load_aligned(y), &bu, &bv);
+        bu.store_aligned(u), bv.store_aligned(v);
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            Vec2 want = inverseBilinear(q[l][0], q[l][1], q[l][2], q[l][3], Vec2(x[l], y[l]));
+            wrong += std::memcmp(&want.x, &u[l], 4) != 0 || std::memcmp(&want.y, &v[l], 4) != 0;
+        }
+    }
+    CHECK(wrong == 0);
+}

@@ -68,39 +68,49 @@ inline FloatBatch::batch_bool_type insideQuad(const FloatBatch px[4], const Floa
     return in;
 }
 
-// inverseBilinear for a batch of samples in one micropolygon, lane by lane: both branches
-// computed and selected, std::clamp's comparisons kept (so a -0 stays -0), hence the same bits.
+// inverseBilinear for a batch of samples, lane by lane: both branches computed and selected,
+// std::clamp's comparisons kept (so a -0 stays -0), hence the same bits. The corners are one
+// micropolygon's, or each lane's own (a micropolygon as each sample's time or lens saw it).
 struct InverseBilinear {
-    Vec2 p00, e, f, g;
-    float k2, ef;
+    using B = FloatBatch;
+    B p00x, p00y, ex, ey, fx, fy, gx, gy, k2, ef;
 
-    InverseBilinear(const Vec2 &q00, const Vec2 &p10, const Vec2 &p01, const Vec2 &p11)
-        : p00(q00),
-          e(p10 - q00),
-          f(p01 - q00),
-          g(q00 - p10 + p11 - p01),
-          k2(g.x * f.y - g.y * f.x),
-          ef(e.x * f.y - e.y * f.x) {}
+    InverseBilinear(const Vec2 &q00, const Vec2 &p10, const Vec2 &p01, const Vec2 &p11) {
+        const Vec2 e = p10 - q00, f = p01 - q00, g = q00 - p10 + p11 - p01;
+        p00x = B(q00.x), p00y = B(q00.y), ex = B(e.x), ey = B(e.y), fx = B(f.x), fy = B(f.y);
+        gx = B(g.x), gy = B(g.y);
+        k2 = B(g.x * f.y - g.y * f.x), ef = B(e.x * f.y - e.y * f.x);
+    }
+    // Corners 00, 10, 01, 11 per lane: the same operations as above, lane by lane.
+    InverseBilinear(const B px[4], const B py[4])
+        : p00x(px[0]),
+          p00y(py[0]),
+          ex(px[1] - px[0]),
+          ey(py[1] - py[0]),
+          fx(px[2] - px[0]),
+          fy(py[2] - py[0]),
+          gx(px[0] - px[1] + px[3] - px[2]),
+          gy(py[0] - py[1] + py[3] - py[2]),
+          k2(gx * fy - gy * fx),
+          ef(ex * fy - ey * fx) {}
 
-    void operator()(const FloatBatch &x, const FloatBatch &y, FloatBatch *u, FloatBatch *v) const {
-        using B = FloatBatch;
+    void operator()(const B &x, const B &y, B *u, B *v) const {
         auto clamp01 = [](B t) {
             t = xsimd::select(xsimd::isfinite(t), t, B(0.5f));
             return xsimd::select(t < B(0.0f), B(0.0f), xsimd::select(B(1.0f) < t, B(1.0f), t));
         };
-        const B hx = x - B(p00.x), hy = y - B(p00.y);
-        const B K2(k2);
-        const B k1 = B(ef) + (hx * B(g.y) - hy * B(g.x)), k0 = hx * B(e.y) - hy * B(e.x);
-        const auto linear = xsimd::abs(K2) < B(1e-6f) * (xsimd::abs(k1) + B(1e-30f));
+        const B hx = x - p00x, hy = y - p00y;
+        const B k1 = ef + (hx * gy - hy * gx), k0 = hx * ey - hy * ex;
+        const auto linear = xsimd::abs(k2) < B(1e-6f) * (xsimd::abs(k1) + B(1e-30f));
         const B vLinear = xsimd::select(k1 != B(0.0f), -k0 / k1, B(0.5f));
-        B w = k1 * k1 - B(4.0f) * k0 * K2;
+        B w = k1 * k1 - B(4.0f) * k0 * k2;
         w = xsimd::select(w > B(0.0f), xsimd::sqrt(w), B(0.0f));
-        const B v1 = (-k1 - w) / (B(2.0f) * K2), v2 = (-k1 + w) / (B(2.0f) * K2);
+        const B v1 = (-k1 - w) / (B(2.0f) * k2), v2 = (-k1 + w) / (B(2.0f) * k2);
         const B vQuadratic = xsimd::select((v1 >= B(-1e-3f)) & (v1 <= B(1 + 1e-3f)), v1, v2);
         *v = clamp01(xsimd::select(linear, vLinear, vQuadratic));
-        const B denX = B(e.x) + B(g.x) * *v, denY = B(e.y) + B(g.y) * *v;
-        *u = clamp01(xsimd::select(xsimd::abs(denX) > xsimd::abs(denY), (hx - B(f.x) * *v) / denX,
-                                   (hy - B(f.y) * *v) / denY));
+        const B denX = ex + gx * *v, denY = ey + gy * *v;
+        *u = clamp01(xsimd::select(xsimd::abs(denX) > xsimd::abs(denY), (hx - fx * *v) / denX,
+                                   (hy - fy * *v) / denY));
     }
 };
 

@@ -235,13 +235,36 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     };
     // The gathered samples of a static micropolygon seen through the lens: each lane shifts
     // the corners by its own circle of confusion, as test() does, then tests them.
+    // covered() for lanes `in` of samples at (x, y), lanes at once: where each sample hits (by
+    // `inverse` of its corners) and its depth there (corner depths pz); sampleOf(l) names lane
+    // l's sample.
+    auto coverLanes = [&](const InverseBilinear &inverse, const FloatBatch pz[4],
+                          const FloatBatch &x, const FloatBatch &y, unsigned in, auto &&sampleOf)
+        __attribute__((always_inline)) {
+        FloatBatch u, w;
+        inverse(x, y, &u, &w);
+        const FloatBatch bottom = pz[0] + (pz[1] - pz[0]) * u, top = pz[2] + (pz[3] - pz[2]) * u;
+        alignas(xsimd::default_arch::alignment()) float hu[SampleLanes], hv[SampleLanes],
+            hz[SampleLanes];
+        (bottom + (top - bottom) * w).store_aligned(hz);
+        u.store_aligned(hu), w.store_aligned(hv);
+        for (; in; in &= in - 1) {
+            const unsigned l = unsigned(std::countr_zero(in));
+            const size_t s = sampleOf(l);
+            const float z = hz[l];
+            if (!(z >= settings_.nearClip && z <= settings_.farClip)) continue;
+            if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) continue;
+            hit(g, idx, Vec2(hu[l], hv[l]), z, s, opaque);
+        }
+    };
     auto testThroughLens = [&]() {
         if (testedAlone()) return;
         counters_.sampleTests += todo.size();
         const Vec3 *P = g.positions[0];
-        FloatBatch cx[4], cy[4], w[4];
+        FloatBatch cx[4], cy[4], cz[4], w[4];
         for (int c = 0; c < 4; ++c) {
             cx[c] = FloatBatch(P[idx[c]].x), cy[c] = FloatBatch(P[idx[c]].y);
+            cz[c] = FloatBatch(P[idx[c]].z);
             w[c] = FloatBatch(settings_.invFocalDistance - 1 / P[idx[c]].z);
         }
         const FloatBatch scaleX(settings_.lensScaleX), scaleY(settings_.lensScaleY);
@@ -251,20 +274,11 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                        v = FloatBatch::load_aligned(lv) * scaleY;
             FloatBatch px[4], py[4];
             for (int c = 0; c < 4; ++c) px[c] = cx[c] + u * w[c], py[c] = cy[c] + v * w[c];
-            unsigned in = laneMask(
-                insideQuad(px, py, FloatBatch::load_aligned(lx), FloatBatch::load_aligned(ly)));
-            for (size_t l = 0; l < n; ++l) {
-                if (!(in & (1u << l))) continue;
-                size_t s = todo[k + l];
-                Vec3 corners[4];
-                for (int c = 0; c < 4; ++c) {
-                    corners[c] = P[idx[c]];
-                    float wc = settings_.invFocalDistance - 1 / corners[c].z;
-                    corners[c].x += S.lensU[s] * settings_.lensScaleX * wc;
-                    corners[c].y += S.lensV[s] * settings_.lensScaleY * wc;
-                }
-                covered(s, corners);
-            }
+            const FloatBatch x = FloatBatch::load_aligned(lx), y = FloatBatch::load_aligned(ly);
+            const unsigned in = laneMask(insideQuad(px, py, x, y)) & ((1u << n) - 1);
+            if (in)
+                coverLanes(InverseBilinear(px, py), cz, x, y, in,
+                           [&](unsigned l) { return todo[k + l]; });
         }
     };
     // The gathered samples of a moving micropolygon, lanes at once: each lane places the
@@ -275,7 +289,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         const Vec3 *const *P = cam ? g.cameraPositions.data() : g.positions.data();
         const RasterProjection &proj = settings_.projection;
         alignas(xsimd::default_arch::alignment()) float a[4][3][SampleLanes], d[4][3][SampleLanes],
-            f[SampleLanes], out[4][3][SampleLanes];
+            f[SampleLanes];
         for (size_t k = 0; k < todo.size(); k += SampleLanes) {
             const size_t n = load(k);
             int laneKey[SampleLanes];
@@ -295,7 +309,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 }
             const int key = laneKey[0], key1 = std::min(key + 1, keys - 1);
             const FloatBatch t = FloatBatch::load_aligned(f);
-            FloatBatch px[4], py[4];
+            FloatBatch px[4], py[4], pz[4];
             auto front = FloatBatch::batch_bool_type(true);
             for (int c = 0; c < 4; ++c) {
                 FloatBatch p[3];
@@ -317,18 +331,13 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                     p[1] =
                         p[1] + FloatBatch::load_aligned(lv) * FloatBatch(settings_.lensScaleY) * w;
                 }
-                px[c] = p[0], py[c] = p[1];
-                for (int x = 0; x < 3; ++x) p[x].store_aligned(out[c][x]);
+                px[c] = p[0], py[c] = p[1], pz[c] = p[2];
             }
-            unsigned in = laneMask(front & insideQuad(px, py, FloatBatch::load_aligned(lx),
-                                                      FloatBatch::load_aligned(ly))) &
-                          ((1u << n) - 1);
-            for (; in; in &= in - 1) {
-                const unsigned l = unsigned(std::countr_zero(in));
-                Vec3 v[4];
-                for (int c = 0; c < 4; ++c) v[c] = Vec3(out[c][0][l], out[c][1][l], out[c][2][l]);
-                covered(todo[k + l], v);
-            }
+            const FloatBatch x = FloatBatch::load_aligned(lx), y = FloatBatch::load_aligned(ly);
+            const unsigned in = laneMask(front & insideQuad(px, py, x, y)) & ((1u << n) - 1);
+            if (in)
+                coverLanes(InverseBilinear(px, py), pz, x, y, in,
+                           [&](unsigned l) { return todo[k + l]; });
         }
     };
     // Gathers those of samples first .. first + count - 1 that `keep` lets through and that the
@@ -499,29 +508,14 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                            g.positions[0][idx[3]]};
         const QuadEdges edges{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
         const InverseBilinear inverse{Vec2(v[0]), Vec2(v[1]), Vec2(v[2]), Vec2(v[3])};
-        const FloatBatch z0(v[0].z), z1(v[1].z), z2(v[2].z), z3(v[3].z);
+        const FloatBatch z[4] = {FloatBatch(v[0].z), FloatBatch(v[1].z), FloatBatch(v[2].z),
+                                 FloatBatch(v[3].z)};
         // Tests the lanes set in `lanes` of samples at (x, y); sampleOf(l) names lane l's sample.
         auto testLanes = [&](const FloatBatch &x, const FloatBatch &y, unsigned lanes,
                              auto &&sampleOf) __attribute__((always_inline)) {
             counters_.sampleTests += unsigned(std::popcount(lanes));
             unsigned in = laneMask(edges.inside(x, y)) & lanes;
-            if (!in) return;
-            // covered(), lanes at once: where each sample hits, and its depth there.
-            FloatBatch u, w;
-            inverse(x, y, &u, &w);
-            const FloatBatch bottom = z0 + (z1 - z0) * u, top = z2 + (z3 - z2) * u;
-            alignas(xsimd::default_arch::alignment()) float hu[SampleLanes], hv[SampleLanes],
-                hz[SampleLanes];
-            (bottom + (top - bottom) * w).store_aligned(hz);
-            u.store_aligned(hu), w.store_aligned(hv);
-            for (; in; in &= in - 1) {
-                const unsigned l = unsigned(std::countr_zero(in));
-                const size_t s = sampleOf(l);
-                const float z = hz[l];
-                if (!(z >= settings_.nearClip && z <= settings_.farClip)) continue;
-                if (opaque && z >= opaqueZ_[s] && secondZ_.empty()) continue;
-                hit(g, idx, Vec2(hu[l], hv[l]), z, s, opaque);
-            }
+            if (in) coverLanes(inverse, z, x, y, in, sampleOf);
         };
         const int nx = S.nx, ny = S.ny;
         // A row of 4 strata is one batch when samples are stored in image order: the bound and
