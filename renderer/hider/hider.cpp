@@ -199,6 +199,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             for (int px = px0; px <= px1; ++px)
                 if (size_t p = S.pixelIndex(px, py); S.isActive(p)) visit(p * N);
     };
+
     // The bound shifted by sample s's own lens position: a vertex at depth z moves by
     // lensU * lensScaleX * w(z), and w(z) lies in [wlo, whi] (rounding keeps that order).
     auto shiftedBound = [&](const Bounds2f &b, size_t s) {
@@ -521,7 +522,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         // A row of 4 strata is one batch when samples are stored in image order: the bound and
         // early-z tests of the scalar path lane by lane, then the test of the lanes kept.
         const bool rowBatches = !S.timeOrdered && nx == int(SampleLanes);
-        const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y), nearest(zmin);
+        const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y);
         auto testRow = [&](size_t row, int sx0, int sx1) {
             const FloatBatch x = FloatBatch::load_unaligned(&S.x[row]),
                              y = FloatBatch::load_unaligned(&S.y[row]);

@@ -1,7 +1,6 @@
 #include "renderer/render/frame.h"
 
 #include <algorithm>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>

@@ -202,7 +202,7 @@ Token Lexer::next() {
             cur_ = last;
             return tok;
         }
-        while (peek() >= 0 && (isNameStart(peek()) || (peek() >= '0' && peek() <= '9'))) {
+        while (isNameChar(peek())) {
             tok.text += char(get());
             if (tok.text.size() > 256)
                 fail("request name too long: \"" + tok.text.substr(0, 64) + "...\"");
