@@ -3,10 +3,18 @@
 #include "renderer/rib/lexer.h"
 #include "renderer/rib/parser.h"
 
+#include <unistd.h>
+#include <zlib.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
 
 using namespace penumbra;
 
@@ -88,6 +96,35 @@ TEST_CASE("lexer numbers round exactly as strtod rounds them, signs and extremes
             CHECK_THROWS_AS(lex(bad + tail), RibError);
 }
 
+TEST_CASE("lexer reads random decimals bit for bit as strtod does") {
+    // Short decimals take a fast path of their own; long ones and wide exponents do not.
+    std::mt19937 random(7);
+    std::string text;
+    std::vector<std::string> numbers;
+    for (int i = 0; i < 20000; ++i) {
+        std::string n = random() % 2 ? "-" : "";
+        int digits = 1 + int(random() % 18), point = int(random() % (digits + 1));
+        for (int d = 0; d < digits; ++d) {
+            if (d == point) n += '.';
+            n += char('0' + random() % 10);
+        }
+        if (random() % 3 == 0) {
+            n += random() % 2 ? 'e' : 'E';
+            n += std::to_string(int(random() % 49) - 30);  // within float range
+        }
+        numbers.push_back(n);
+        text += n + (i % 8 == 7 ? "\n" : " ");
+    }
+    const std::vector<Token> t = lex(text);
+    REQUIRE(t.size() == numbers.size());
+    int differ = 0;
+    for (size_t i = 0; i < t.size(); ++i) {
+        double want = std::strtod(numbers[i].c_str(), nullptr);
+        differ += std::memcmp(&want, &t[i].number, sizeof want) != 0;
+    }
+    CHECK(differ == 0);
+}
+
 TEST_CASE("lexer tokens are the same however the stream splits the bytes") {
     const std::string text =
         "Patch \"bicubic\" \"P\" [0.125 -1.5e+1 3 .25 16777217]\n"
@@ -164,4 +201,86 @@ TEST_CASE("ReadArchive: missing and recursive archives are errors, gzip is read"
         CHECK(std::string(e.what()).find("recursive") != std::string::npos);
         CHECK(e.where().line == 2);
     }
+}
+
+namespace {
+
+struct Parsed {
+    std::vector<Request> requests;
+    int errorLine = -1;
+};
+
+Parsed parseWith(const std::string &path, bool pipelined, int throwAt = -1) {
+    Parsed out;
+    RibParser parser([&](const Request &r) {
+        if (int(out.requests.size()) == throwAt) throw std::runtime_error("handler stops");
+        out.requests.push_back(r);
+    });
+    parser.setPipelined(pipelined);
+    try {
+        parser.parseFile(path);
+    } catch (const RibError &e) {
+        out.errorLine = e.where().line;
+    }
+    return out;
+}
+
+bool sameRequests(const Parsed &a, const Parsed &b) {
+    if (a.requests.size() != b.requests.size() || a.errorLine != b.errorLine) return false;
+    for (size_t i = 0; i < a.requests.size(); ++i) {
+        const Request &x = a.requests[i], &y = b.requests[i];
+        if (x.name != y.name || x.where.line != y.where.line || x.args.size() != y.args.size())
+            return false;
+        for (size_t k = 0; k < x.args.size(); ++k)
+            if (x.args[k].kind != y.args[k].kind || x.args[k].numbers != y.args[k].numbers ||
+                x.args[k].strings != y.args[k].strings)
+                return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("a pipelined parse hands on the same requests, errors and lines, plain or gzip") {
+    namespace fs = std::filesystem;
+    const fs::path dir =
+        fs::temp_directory_path() / ("penumbra-pipeline-test-" + std::to_string(getpid()));
+    fs::create_directories(dir);
+    std::mt19937 random(3);
+    std::string text = "Format 64 48 1\nWorldBegin\n";
+    for (int i = 0; i < 4000; ++i) {
+        text += "AttributeBegin\nSurface \"plastic\" \"Ks\" [0.5]\nPatch \"bilinear\" \"P\" [";
+        for (int k = 0; k < 12; ++k) {
+            text += ' ';
+            text += std::to_string(int(random() % 2000) - 1000);
+        }
+        text += "]\nAttributeEnd\n";
+    }
+    REQUIRE(text.size() > 4 * RibParser::PipelineBytes);  // large enough to pipeline
+    const std::string plain = (dir / "big.rib").string(), zipped = (dir / "big.rib.gz").string();
+    std::ofstream(plain, std::ios::binary) << text;
+    gzFile gz = gzopen(zipped.c_str(), "wb");
+    REQUIRE(gz);
+    gzwrite(gz, text.data(), unsigned(text.size()));
+    gzclose(gz);
+
+    const Parsed inline_ = parseWith(plain, false);
+    CHECK(inline_.requests.size() == 2 + 4 * 4000);
+    CHECK(inline_.errorLine == -1);
+    CHECK(sameRequests(inline_, parseWith(plain, true)));
+    CHECK(sameRequests(inline_, parseWith(zipped, true)));
+    CHECK(sameRequests(inline_, parseWith(zipped, false)));
+
+    // A fault near the end: the requests before it are handled, then its line is reported.
+    const std::string broken = (dir / "broken.rib").string();
+    std::ofstream(broken, std::ios::binary) << text << "Color [1 0 0\nSphere 1 -1 1 360\n";
+    const Parsed faulty = parseWith(broken, false);
+    CHECK(faulty.errorLine == 2 + 4 * 4000 + 1);
+    CHECK(faulty.requests.size() == 2 + 4 * 4000);
+    CHECK(sameRequests(faulty, parseWith(broken, true)));
+
+    // A handler that stops the parse stops the lexing thread too (or this test would hang).
+    for (bool pipelined : {false, true})
+        CHECK_THROWS_AS(parseWith(zipped, pipelined, 1000), std::runtime_error);
+    fs::remove_all(dir);
 }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "gitversion.h"
@@ -101,6 +102,8 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
     input.files = request.files;
     input.frames = request.frames;
     input.validateFirst = request.validateFirst;
+    // One thread asked for, one thread parses.
+    input.pipelineParse = settings.threads != 1 && std::thread::hardware_concurrency() > 1;
     std::vector<FrameStats> frames;
     SequenceStats sequence;
     sequence.inputs = int(request.files.size());

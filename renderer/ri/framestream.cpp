@@ -43,6 +43,7 @@ void FrameStream::read() {
             RiContext ri(diagnostics_, [&](Job job) { push(std::move(job)); });
             ri.selectFrames(settings_.frames);
             ri.shareShapes(&shapes_);
+            ri.pipelineParse(settings_.pipelineParse);
             try {
                 ri.parseFile(file);  // "-" streams standard input
                 ri.finish({file == "-" ? "<stdin>" : file, 0});

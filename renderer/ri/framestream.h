@@ -25,6 +25,9 @@ struct FrameStreamSettings {
     // --validate-first: parse everything before handing on any job, so that bad input
     // anywhere renders nothing.
     bool validateFirst = false;
+    // Large files lex on a thread of their own while their requests are handled: for frames
+    // that may use more than one thread.
+    bool pipelineParse = false;
 };
 
 class FrameStream {

@@ -1,6 +1,7 @@
 #include "renderer/ri/ricontext.h"
 
 #include <algorithm>
+#include <string_view>
 
 #include <cmath>
 #include <filesystem>
@@ -13,6 +14,9 @@
 #include "shading/surface.h"
 
 namespace penumbra {
+
+// Request names compare as views: inline, without a call per literal.
+using namespace std::literals;
 
 // Sets the primitive's combined motion keys from its transform keys and deformation keys.
 static void placePrimitive(Primitive &prim, TransformKeys worldFromObject,
@@ -114,7 +118,7 @@ void RiContext::handle(const Request &req) {
     contentHash_ = hashRequest(req, contentHash_);
     if (recordArchive(req) || conditionallySkipped(req)) return;
     if (proceduralDepth_ > 0 &&
-        (n == "WorldBegin" || n == "WorldEnd" || n == "FrameBegin" || n == "FrameEnd"))
+        (n == "WorldBegin"sv || n == "WorldEnd"sv || n == "FrameBegin"sv || n == "FrameEnd"sv))
         throw RibError(req.where, n + " inside a procedural's RIB");
     if (skippingFrame_ && skipsInFrame(n)) {
         // A motion block keeps its count of keys: the key is there, just empty.
@@ -125,8 +129,8 @@ void RiContext::handle(const Request &req) {
         handleGeometry(req) || handleTextures(req) || handleControl(req) || handleProcedural(req))
         return;
 
-    if (n == "version") return;
-    if (n == "Declare") {
+    if (n == "version"sv) return;
+    if (n == "Declare"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i), decl = stringArg(req, &i);
         std::string inlineName;
@@ -136,7 +140,7 @@ void RiContext::handle(const Request &req) {
         declarationsHash_ = hashRequest(req, declarationsHash_);
         return;
     }
-    if (n == "FrameBegin") {
+    if (n == "FrameBegin"sv) {
         size_t i = 0;
         if (!req.args.empty())
             frame_ = wholeNumber(req, numberArgs(req, &i, 1)[0], -1e9, 1e9, "the frame number");
@@ -146,7 +150,7 @@ void RiContext::handle(const Request &req) {
         pushState(true);
         return;
     }
-    if (n == "FrameEnd") {
+    if (n == "FrameEnd"sv) {
         popBlock(Block::Frame, req);
         // What a frame said is its own: the next frame's fingerprint does not depend on it.
         contentHash_ = hashStack_.back();
@@ -157,29 +161,29 @@ void RiContext::handle(const Request &req) {
         popState(true, true);
         return;
     }
-    if (n == "WorldBegin") return worldBegin(req);
-    if (n == "WorldEnd") return worldEnd(req);
-    if (n == "AttributeBegin" || n == "TransformBegin") {
-        bool attr = n == "AttributeBegin";
+    if (n == "WorldBegin"sv) return worldBegin(req);
+    if (n == "WorldEnd"sv) return worldEnd(req);
+    if (n == "AttributeBegin"sv || n == "TransformBegin"sv) {
+        bool attr = n == "AttributeBegin"sv;
         pushBlock(attr ? Block::Attribute : Block::Transform, req.where);
         pushState(false);
         return;
     }
-    if (n == "AttributeEnd" || n == "TransformEnd") {
-        bool attr = n == "AttributeEnd";
+    if (n == "AttributeEnd"sv || n == "TransformEnd"sv) {
+        bool attr = n == "AttributeEnd"sv;
         popBlock(attr ? Block::Attribute : Block::Transform, req);
         popState(false, attr);
         return;
     }
-    if (n == "SolidBegin") {
+    if (n == "SolidBegin"sv) {
         diagnostics_.warningOnce("SolidBegin", req.where,
                                  "SolidBegin (CSG) is not supported: its primitives render as "
                                  "ordinary surfaces");
         pushBlock(Block::Solid, req.where);
         return;
     }
-    if (n == "SolidEnd") return popBlock(Block::Solid, req);
-    if (n == "MotionBegin") {
+    if (n == "SolidEnd"sv) return popBlock(Block::Solid, req);
+    if (n == "MotionBegin"sv) {
         if (motion_.active) throw RibError(req.where, "MotionBegin inside a motion block");
         size_t i = 0;
         std::vector<float> times = arrayArg(req, &i);
@@ -194,7 +198,7 @@ void RiContext::handle(const Request &req) {
         pushBlock(Block::Motion, req.where);
         return;
     }
-    if (n == "MotionEnd") {
+    if (n == "MotionEnd"sv) {
         popBlock(Block::Motion, req);
         MotionState m = std::move(motion_);
         motion_ = MotionState{};
@@ -219,7 +223,7 @@ void RiContext::handle(const Request &req) {
         }
         return;
     }
-    if (n == "ObjectBegin") {
+    if (n == "ObjectBegin"sv) {
         size_t i = 0;
         std::string handle = handleArg(req, &i);
         if (defining_) throw RibError(req.where, "ObjectBegin inside an object definition");
@@ -231,13 +235,13 @@ void RiContext::handle(const Request &req) {
         objectTransform_ = transform_;
         return;
     }
-    if (n == "ObjectEnd") {
+    if (n == "ObjectEnd"sv) {
         popBlock(Block::Object, req);
         defining_ = nullptr;
         popState(false, true);
         return;
     }
-    if (n == "ObjectInstance") {
+    if (n == "ObjectInstance"sv) {
         size_t i = 0;
         std::string handle = handleArg(req, &i);
         auto it = objects_.find(handle);
@@ -265,7 +269,7 @@ void RiContext::handle(const Request &req) {
         }
         return;
     }
-    if (n == "ReadArchive") {
+    if (n == "ReadArchive"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         if (auto a = inlineArchives_.find(name); a != inlineArchives_.end())
@@ -297,7 +301,7 @@ void RiContext::handle(const Request &req) {
     if (unsupported.count(n)) {
         diagnostics_.warningOnce("request:" + n, req.where,
                                  n + " is not supported; the request is ignored");
-        if (motion_.active && n == "Blobby") {
+        if (motion_.active && n == "Blobby"sv) {
             // Keep the motion block's count right: the key is there, just empty.
             motion_.shapes.push_back({});
             motion_.primitiveName = n;

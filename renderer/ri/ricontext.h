@@ -41,6 +41,8 @@ class RiContext {
     // --frames: frames whose FrameBegin number is not in the list are parsed only as far as
     // their blocks and state go; no geometry is built and no frame is handed on for them.
     void selectFrames(std::optional<FrameList> frames) { frames_ = std::move(frames); }
+    // Large files lex ahead on a second thread (RibParser::setPipelined).
+    void pipelineParse(bool on) { parser_.setPipelined(on); }
     int framesSkipped() const { return framesSkipped_; }
     // The frame numbers of the worlds read so far, rendered or left out.
     const std::vector<int> &framesFound() const { return framesFound_; }

@@ -3,12 +3,16 @@
 // requests of later RenderMan versions, which warn by name.
 #include <set>
 #include <stdexcept>
+#include <string_view>
 
 #include "renderer/ri/conditions.h"
 #include "renderer/ri/ricontext.h"
 #include "renderer/rib/args.h"
 
 namespace penumbra {
+
+// Request names compare as views: inline, without a call per literal.
+using namespace std::literals;
 
 bool RiContext::recordArchive(const Request &req) {
     if (!recording_) return false;
@@ -34,7 +38,7 @@ bool RiContext::conditionallySkipped(const Request &req) {
             throw RibError(req.where, n + ": " + e.what());
         }
     };
-    if (n == "IfBegin") {
+    if (n == "IfBegin"sv) {
         Conditional c;
         c.parentActive = active;
         c.active = c.taken = active && evaluate(0);
@@ -42,14 +46,14 @@ bool RiContext::conditionallySkipped(const Request &req) {
         conditionals_.push_back(c);
         return true;
     }
-    if (n == "ElseIf" || n == "Else" || n == "IfEnd") {
+    if (n == "ElseIf"sv || n == "Else"sv || n == "IfEnd"sv) {
         if (conditionals_.empty()) throw RibError(req.where, n + " without an open IfBegin");
-        if (n != "IfEnd" && conditionals_.back().sawElse)
+        if (n != "IfEnd"sv && conditionals_.back().sawElse)
             throw RibError(req.where, n + " after the Else of its IfBegin");
         Conditional &c = conditionals_.back();
-        if (n == "IfEnd") {
+        if (n == "IfEnd"sv) {
             conditionals_.pop_back();
-        } else if (n == "Else") {
+        } else if (n == "Else"sv) {
             c.active = c.parentActive && !c.taken;
             c.taken = true;
             c.sawElse = true;
@@ -86,7 +90,7 @@ void RiContext::readInlineArchive(const std::vector<Request> &archive, const Sou
 
 bool RiContext::handleControl(const Request &req) {
     const std::string &n = req.name;
-    if (n == "ErrorHandler") {
+    if (n == "ErrorHandler"sv) {
         size_t i = 0;
         std::string mode = stringArg(req, &i);
         if (mode == "ignore")
@@ -100,7 +104,7 @@ bool RiContext::handleControl(const Request &req) {
                                           mode + "\"");
         return true;
     }
-    if (n == "ColorSamples") {
+    if (n == "ColorSamples"sv) {
         // Two matrices (RGB to the n samples and back): 3n numbers each.
         size_t i = 0;
         std::vector<float> toSamples = arrayArg(req, &i), fromSamples = arrayArg(req, &i);
@@ -111,7 +115,7 @@ bool RiContext::handleControl(const Request &req) {
             if (!std::isfinite(f)) throw RibError(req.where, "ColorSamples: value not finite");
         return true;
     }
-    if (n == "Bound") {
+    if (n == "Bound"sv) {
         auto v = numberArgs(req, 6);
         if (!(v[0] <= v[1] && v[2] <= v[3] && v[4] <= v[5]))
             throw RibError(req.where, "Bound: each minimum must not exceed its maximum");
@@ -121,7 +125,7 @@ bool RiContext::handleControl(const Request &req) {
         a.bound.hi = Vec3(v[1], v[3], v[5]);
         return true;
     }
-    if (n == "ArchiveBegin") {
+    if (n == "ArchiveBegin"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         std::vector<Request> &archive = inlineArchives_[name];
@@ -131,8 +135,8 @@ bool RiContext::handleControl(const Request &req) {
         recordStart_ = req.where;
         return true;
     }
-    if (n == "ArchiveRecord") return true;  // comments and structure hints
-    if (n == "ArchiveEnd") throw RibError(req.where, "ArchiveEnd without ArchiveBegin");
+    if (n == "ArchiveRecord"sv) return true;  // comments and structure hints
+    if (n == "ArchiveEnd"sv) throw RibError(req.where, "ArchiveEnd without ArchiveBegin");
     // RenderMan 19+ requests: their scenes still render what Penumbra knows.
     static const std::set<std::string> later = {"Bxdf",
                                                 "Pattern",

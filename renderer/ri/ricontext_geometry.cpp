@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "renderer/geometry/subdivision.h"
 #include "renderer/image/imagefile.h"
@@ -12,6 +13,9 @@
 #include "shading/envmap.h"
 
 namespace penumbra {
+
+// Request names compare as views: inline, without a call per literal.
+using namespace std::literals;
 
 namespace {
 
@@ -81,14 +85,14 @@ bool RiContext::handleGeometry(const Request &req) {
         addShapes(req, buildQuadric(q->second.first, args, p, req.where, diagnostics_));
         return true;
     }
-    if (n == "Patch") {
+    if (n == "Patch"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
         addShapes(req, buildPatch(type, p, *attributes_, req.where, diagnostics_));
         return true;
     }
-    if (n == "Curves" || n == "Points") {
+    if (n == "Curves"sv || n == "Points"sv) {
         // Camera-facing geometry turns toward the camera as it stands now (at shutter open).
         Mat4 objectFromCamera = glm::inverse(currentCameraFromObject());
         Facing facing;
@@ -97,7 +101,7 @@ bool RiContext::handleGeometry(const Request &req) {
         Vec3 view = transformVector(objectFromCamera, Vec3(0, 0, 1));
         facing.view = glm::length(view) > 0 ? glm::normalize(view) : Vec3(0, 0, 1);
         size_t i = 0;
-        if (n == "Points") {
+        if (n == "Points"sv) {
             ParamList p = parseParamList(req, 0, declarations_);
             addShapes(req, buildPoints(p, facing, req.where, diagnostics_));
             return true;
@@ -113,7 +117,7 @@ bool RiContext::handleGeometry(const Request &req) {
                                    diagnostics_));
         return true;
     }
-    if (n == "Geometry") {
+    if (n == "Geometry"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         if (type == "teapot") {
@@ -124,7 +128,7 @@ bool RiContext::handleGeometry(const Request &req) {
         }
         return true;
     }
-    if (n == "NuPatch") {
+    if (n == "NuPatch"sv) {
         size_t i = 0;
         int nu = wholeNumber(req, numberArgs(req, &i, 1)[0], 1, 1e7, "nu");
         int uorder = wholeNumber(req, numberArgs(req, &i, 1)[0], 1, MaxNurbsOrder, "uorder");
@@ -140,7 +144,7 @@ bool RiContext::handleGeometry(const Request &req) {
                               vrange[1], p, *attributes_, req.where, diagnostics_));
         return true;
     }
-    if (n == "TrimCurve") {
+    if (n == "TrimCurve"sv) {
         size_t i = 0;
         std::vector<int> ncurves = intArrayArg(req, &i), order = intArrayArg(req, &i);
         std::vector<float> knot = arrayArg(req, &i), min = arrayArg(req, &i),
@@ -155,7 +159,7 @@ bool RiContext::handleGeometry(const Request &req) {
             TrimRegion::fromCurves(ncurves, order, knot, min, max, count, u, v, w, req.where));
         return true;
     }
-    if (n == "PatchMesh") {
+    if (n == "PatchMesh"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         int nu = wholeNumber(req, numberArgs(req, &i, 1)[0], 1, 1e7, "nu");
@@ -167,7 +171,7 @@ bool RiContext::handleGeometry(const Request &req) {
                                       diagnostics_));
         return true;
     }
-    if (n == "Polygon") {
+    if (n == "Polygon"sv) {
         ParamList p = parseParamList(req, 0, declarations_);
         size_t count = pointCount(p, req);
         if (count < 3) throw RibError(req.where, "Polygon needs at least 3 points");
@@ -176,7 +180,7 @@ bool RiContext::handleGeometry(const Request &req) {
         addShapes(req, buildPolygons({{loop}}, p, req.where, diagnostics_));
         return true;
     }
-    if (n == "GeneralPolygon") {
+    if (n == "GeneralPolygon"sv) {
         size_t i = 0;
         auto nverts = checkCounts(req, intArrayArg(req, &i), 3, "vertices per loop");
         ParamList p = parseParamList(req, i, declarations_);
@@ -195,9 +199,9 @@ bool RiContext::handleGeometry(const Request &req) {
         addShapes(req, buildPolygons({loops}, p, req.where, diagnostics_));
         return true;
     }
-    if (n == "PointsPolygons" || n == "PointsGeneralPolygons") {
+    if (n == "PointsPolygons"sv || n == "PointsGeneralPolygons"sv) {
         size_t i = 0;
-        bool general = n == "PointsGeneralPolygons";
+        bool general = n == "PointsGeneralPolygons"sv;
         std::vector<int> nloops;
         if (general) nloops = checkCounts(req, intArrayArg(req, &i), 1, "loops per polygon");
         auto nverts = checkCounts(req, intArrayArg(req, &i), 3, "vertices per loop");
@@ -225,7 +229,7 @@ bool RiContext::handleGeometry(const Request &req) {
         addShapes(req, buildPolygons(polys, p, req.where, diagnostics_));
         return true;
     }
-    if (n == "SubdivisionMesh") {
+    if (n == "SubdivisionMesh"sv) {
         size_t i = 0;
         SubdivisionInput in;
         in.scheme = stringArg(req, &i);
@@ -279,7 +283,7 @@ bool RiContext::handleTextures(const Request &req) {
         };
         if (onJob_) onJob_(Job{nullptr, job, out});
     };
-    if (n == "MakeTexture") {
+    if (n == "MakeTexture"sv) {
         size_t i = 0;
         std::string in = stringArg(req, &i), out = stringArg(req, &i);
         std::string swrap = stringArg(req, &i), twrap = stringArg(req, &i);
@@ -289,20 +293,20 @@ bool RiContext::handleTextures(const Request &req) {
         make(TextureKind::Texture, in, out, swrap, twrap);
         return true;
     }
-    if (n == "MakeLatLongEnvironment") {
+    if (n == "MakeLatLongEnvironment"sv) {
         size_t i = 0;
         std::string in = stringArg(req, &i), out = stringArg(req, &i);
         make(TextureKind::LatLong, in, out, "periodic", "clamp");
         return true;
     }
-    if (n == "MakeShadow") {
+    if (n == "MakeShadow"sv) {
         size_t i = 0;
         std::string in = stringArg(req, &i), out = stringArg(req, &i);
         parseParamList(req, i, declarations_);
         make(TextureKind::Shadow, in, out, "", "");
         return true;
     }
-    if (n == "MakeCubeFaceEnvironment") {
+    if (n == "MakeCubeFaceEnvironment"sv) {
         size_t i = 0;
         std::array<std::string, 6> faces;
         for (std::string &f : faces) f = stringArg(req, &i);

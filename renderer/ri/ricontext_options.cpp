@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -16,6 +17,9 @@
 #include "shading/surface.h"
 
 namespace penumbra {
+
+// Request names compare as views: inline, without a call per literal.
+using namespace std::literals;
 
 namespace {
 
@@ -44,7 +48,7 @@ bool RiContext::handleOptions(const Request &req) {
     if (inWorld_ && frameOptions.count(n))
         diagnostics_.warningOnce("worldoption:" + n, req.where,
                                  n + " inside WorldBegin/WorldEnd has no effect on this frame");
-    if (n == "Format") {
+    if (n == "Format"sv) {
         auto v = numberArgs(req, 3);
         if (v[0] < 1 || v[1] < 1 || v[0] > 32768 || v[1] > 32768 || v[0] != std::floor(v[0]) ||
             v[1] != std::floor(v[1]))
@@ -54,13 +58,13 @@ bool RiContext::handleOptions(const Request &req) {
         o.pixelAspect = v[2] > 0 ? v[2] : 1;
         return true;
     }
-    if (n == "FrameAspectRatio") {
+    if (n == "FrameAspectRatio"sv) {
         auto v = numberArgs(req, 1);
         if (!(v[0] > 0)) throw RibError(req.where, "FrameAspectRatio must be positive");
         o.frameAspect = v[0];
         return true;
     }
-    if (n == "ScreenWindow") {
+    if (n == "ScreenWindow"sv) {
         auto v = numberArgs(req, 4);
         if (v[0] == v[1] || v[2] == v[3]) throw RibError(req.where, "ScreenWindow is empty");
         // Raster positions are floats: a window narrower than this (or than a millionth of
@@ -77,7 +81,7 @@ bool RiContext::handleOptions(const Request &req) {
         o.screenWindowSet = true;
         return true;
     }
-    if (n == "CropWindow") {
+    if (n == "CropWindow"sv) {
         auto v = numberArgs(req, 4);
         for (float f : v)
             if (f < 0 || f > 1) throw RibError(req.where, "CropWindow values must lie in [0, 1]");
@@ -85,7 +89,7 @@ bool RiContext::handleOptions(const Request &req) {
         for (int i = 0; i < 4; ++i) o.cropWindow[i] = v[i];
         return true;
     }
-    if (n == "Projection") {
+    if (n == "Projection"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
@@ -103,20 +107,20 @@ bool RiContext::handleOptions(const Request &req) {
         transform_ = TransformKeys{};
         return true;
     }
-    if (n == "Clipping") {
+    if (n == "Clipping"sv) {
         auto v = numberArgs(req, 2);
         if (!(v[0] > 0) || !(v[1] > v[0]))
             throw RibError(req.where, "Clipping: need 0 < near < far");
         o.nearClip = v[0], o.farClip = v[1];
         return true;
     }
-    if (n == "Shutter") {
+    if (n == "Shutter"sv) {
         auto v = numberArgs(req, 2);
         if (v[1] < v[0]) throw RibError(req.where, "Shutter: close before open");
         o.shutterOpen = v[0], o.shutterClose = v[1];
         return true;
     }
-    if (n == "PixelSamples") {
+    if (n == "PixelSamples"sv) {
         auto v = numberArgs(req, 2);
         if (v[0] < 1 || v[1] < 1 || v[0] > 64 || v[1] > 64)
             throw RibError(req.where, "PixelSamples must lie in 1..64");
@@ -124,7 +128,7 @@ bool RiContext::handleOptions(const Request &req) {
         o.where.pixelSamples = req.where;
         return true;
     }
-    if (n == "PixelFilter") {
+    if (n == "PixelFilter"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         auto w = numberArgs(req, &i, 2);
@@ -138,13 +142,13 @@ bool RiContext::handleOptions(const Request &req) {
         o.filter = {name, w[0], w[1]};
         return true;
     }
-    if (n == "Exposure") {
+    if (n == "Exposure"sv) {
         auto v = numberArgs(req, 2);
         if (!(v[1] > 0)) throw RibError(req.where, "Exposure: gamma must be positive");
         o.gain = v[0], o.gamma = v[1];
         return true;
     }
-    if (n == "Quantize") {
+    if (n == "Quantize"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         auto v = numberArgs(req, &i, 4);
@@ -158,7 +162,7 @@ bool RiContext::handleOptions(const Request &req) {
             o.aovQuantize[type] = q;
         return true;
     }
-    if (n == "Display") {
+    if (n == "Display"sv) {
         size_t i = 0;
         DisplaySpec d;
         d.name = stringArg(req, &i);
@@ -206,7 +210,7 @@ bool RiContext::handleOptions(const Request &req) {
         o.displays.push_back(d);
         return true;
     }
-    if (n == "Hider") {
+    if (n == "Hider"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
@@ -255,14 +259,14 @@ bool RiContext::handleOptions(const Request &req) {
                            "Hider: unknown sampler \"" + sampler + "\" (stratified or sobol)");
         return true;
     }
-    if (n == "PixelVariance") {
+    if (n == "PixelVariance"sv) {
         auto v = numberArgs(req, 1);
         if (!(v[0] >= 0) || !std::isfinite(v[0]))
             throw RibError(req.where, "PixelVariance must be a finite number, 0 or more");
         o.pixelVariance = float(v[0]);
         return true;
     }
-    if (n == "DepthOfField") {
+    if (n == "DepthOfField"sv) {
         if (req.args.empty()) {
             o.fstop = 1e30f;
             return true;
@@ -274,7 +278,7 @@ bool RiContext::handleOptions(const Request &req) {
         o.fstop = v[0], o.focalLength = v[1], o.focalDistance = v[2];
         return true;
     }
-    if (n == "Option") {
+    if (n == "Option"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
@@ -367,19 +371,19 @@ bool RiContext::handleOptions(const Request &req) {
 
 bool RiContext::handleAttributes(const Request &req) {
     const std::string &n = req.name;
-    if (n == "Color" || n == "Opacity") {
+    if (n == "Color"sv || n == "Opacity"sv) {
         auto v = numberArgs(req, 3);
-        (n == "Color" ? mutableAttributes().color : mutableAttributes().opacity) =
+        (n == "Color"sv ? mutableAttributes().color : mutableAttributes().opacity) =
             Color(v[0], v[1], v[2]);
         return true;
     }
-    if (n == "ShadingRate") {
+    if (n == "ShadingRate"sv) {
         auto v = numberArgs(req, 1);
         if (!(v[0] > 0)) throw RibError(req.where, "ShadingRate must be positive");
         mutableAttributes().shadingRate = v[0];
         return true;
     }
-    if (n == "ShadingInterpolation") {
+    if (n == "ShadingInterpolation"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         if (type != "constant" && type != "smooth")
@@ -387,17 +391,17 @@ bool RiContext::handleAttributes(const Request &req) {
         mutableAttributes().smoothShading = type == "smooth";
         return true;
     }
-    if (n == "Matte") {
+    if (n == "Matte"sv) {
         mutableAttributes().matte = numberArgs(req, 1)[0] != 0;
         return true;
     }
-    if (n == "Sides") {
+    if (n == "Sides"sv) {
         auto v = numberArgs(req, 1);
         if (v[0] != 1 && v[0] != 2) throw RibError(req.where, "Sides must be 1 or 2");
         mutableAttributes().sides = int(v[0]);
         return true;
     }
-    if (n == "Orientation") {
+    if (n == "Orientation"sv) {
         size_t i = 0;
         std::string o = stringArg(req, &i);
         if (o == "outside" || o == "lh")
@@ -408,11 +412,11 @@ bool RiContext::handleAttributes(const Request &req) {
             throw RibError(req.where, "Orientation: unknown \"" + o + "\"");
         return true;
     }
-    if (n == "ReverseOrientation") {
+    if (n == "ReverseOrientation"sv) {
         mutableAttributes().orientationInside = !attributes_->orientationInside;
         return true;
     }
-    if (n == "Surface") {
+    if (n == "Surface"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
@@ -429,22 +433,22 @@ bool RiContext::handleAttributes(const Request &req) {
         a.surfaceParams = p;
         return true;
     }
-    if (n == "Displacement") {
+    if (n == "Displacement"sv) {
         diagnostics_.warningOnce("Displacement", req.where,
                                  "Displacement shaders are not supported yet; ignored");
         return true;
     }
-    if (n == "LightSource" || n == "AreaLightSource") {
+    if (n == "LightSource"sv || n == "AreaLightSource"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         std::string handle = handleArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
-        bool area = n == "AreaLightSource" && inWorld_;
+        bool area = n == "AreaLightSource"sv && inWorld_;
         if (area && name != "arealight")
             diagnostics_.warningOnce(
                 "arealight:" + name, req.where,
                 "area light \"" + name + "\" is not built in; using arealight's parameters");
-        if (n == "AreaLightSource" && !inWorld_)
+        if (n == "AreaLightSource"sv && !inWorld_)
             diagnostics_.warningOnce("arealight-camera", req.where,
                                      "AreaLightSource before WorldBegin has no geometry; it "
                                      "gives no light");
@@ -487,7 +491,7 @@ bool RiContext::handleAttributes(const Request &req) {
         if (area) a.areaLight = index;
         return true;
     }
-    if (n == "Illuminate") {
+    if (n == "Illuminate"sv) {
         size_t i = 0;
         std::string handle = handleArg(req, &i);
         auto v = numberArgs(req, &i, 1);
@@ -499,12 +503,12 @@ bool RiContext::handleAttributes(const Request &req) {
         a.lightsOn[it->second] = v[0] != 0;
         return true;
     }
-    if (n == "TextureCoordinates") {
+    if (n == "TextureCoordinates"sv) {
         auto v = numberArgs(req, 8);
         std::copy(v.begin(), v.end(), mutableAttributes().textureCoordinates);
         return true;
     }
-    if (n == "Basis") {
+    if (n == "Basis"sv) {
         size_t i = 0;
         Basis b[2];
         for (int k = 0; k < 2; ++k) {
@@ -534,7 +538,7 @@ bool RiContext::handleAttributes(const Request &req) {
         a.vBasis = b[1];
         return true;
     }
-    if (n == "GeometricApproximation") {
+    if (n == "GeometricApproximation"sv) {
         size_t i = 0;
         std::string type = stringArg(req, &i);
         auto v = numberArgs(req, &i, 1);
@@ -547,7 +551,7 @@ bool RiContext::handleAttributes(const Request &req) {
                                      "GeometricApproximation \"" + type + "\" is not supported");
         return true;
     }
-    if (n == "Detail") {
+    if (n == "Detail"sv) {
         auto v = numberArgs(req, 6);
         Camera cam = Camera::fromOptions(options_);
         Mat4 m = currentCameraFromObject();
@@ -563,14 +567,14 @@ bool RiContext::handleAttributes(const Request &req) {
         mutableAttributes().detailArea = behind ? 1e38f : (r.hi.x - r.lo.x) * (r.hi.y - r.lo.y);
         return true;
     }
-    if (n == "DetailRange") {
+    if (n == "DetailRange"sv) {
         auto v = numberArgs(req, 4);
         Attributes &a = mutableAttributes();
         a.hasDetailRange = true;
         std::copy(v.begin(), v.end(), a.detailRange);
         return true;
     }
-    if (n == "Attribute") {
+    if (n == "Attribute"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         ParamList p = parseParamList(req, i, declarations_);
@@ -655,28 +659,28 @@ void RiContext::applyTransform(const Request &req, const Mat4 &m, bool replace) 
 
 bool RiContext::handleTransforms(const Request &req) {
     const std::string &n = req.name;
-    if (n == "Identity") {
+    if (n == "Identity"sv) {
         applyTransform(req, Mat4(1.0), true);
         return true;
     }
-    if (n == "Transform" || n == "ConcatTransform") {
+    if (n == "Transform"sv || n == "ConcatTransform"sv) {
         auto v = numberArgs(req, 16);
         Mat4 m;
         for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = v[i];
-        applyTransform(req, m, n == "Transform");
+        applyTransform(req, m, n == "Transform"sv);
         return true;
     }
-    if (n == "Translate") {
+    if (n == "Translate"sv) {
         auto v = numberArgs(req, 3);
         applyTransform(req, glm::translate(Mat4(1.0), glm::dvec3(v[0], v[1], v[2])), false);
         return true;
     }
-    if (n == "Scale") {
+    if (n == "Scale"sv) {
         auto v = numberArgs(req, 3);
         applyTransform(req, glm::scale(Mat4(1.0), glm::dvec3(v[0], v[1], v[2])), false);
         return true;
     }
-    if (n == "Rotate") {
+    if (n == "Rotate"sv) {
         auto v = numberArgs(req, 4);
         glm::dvec3 axis(v[1], v[2], v[3]);
         if (glm::length(axis) == 0) throw RibError(req.where, "Rotate: zero axis");
@@ -684,7 +688,7 @@ bool RiContext::handleTransforms(const Request &req) {
             req, glm::rotate(Mat4(1.0), glm::radians(double(v[0])), glm::normalize(axis)), false);
         return true;
     }
-    if (n == "Skew") {
+    if (n == "Skew"sv) {
         auto v = numberArgs(req, 7);
         // RI Skew: shear parallel to a2 so that a1 turns by the angle toward a2. With
         // alpha = angle(a1, a2) the shear factor is cot(alpha - angle) - cot(alpha).
@@ -706,7 +710,7 @@ bool RiContext::handleTransforms(const Request &req) {
         applyTransform(req, m, false);
         return true;
     }
-    if (n == "Perspective") {
+    if (n == "Perspective"sv) {
         auto v = numberArgs(req, 1);
         if (!(v[0] > 0 && v[0] < 180)) throw RibError(req.where, "Perspective: fov in (0, 180)");
         double f = 1 / std::tan(glm::radians(double(v[0])) / 2);
@@ -715,13 +719,13 @@ bool RiContext::handleTransforms(const Request &req) {
         applyTransform(req, m, false);
         return true;
     }
-    if (n == "CoordinateSystem" || n == "ScopedCoordinateSystem") {
+    if (n == "CoordinateSystem"sv || n == "ScopedCoordinateSystem"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         coordinateSystems_[name] = transform_;
         return true;
     }
-    if (n == "CoordSysTransform") {
+    if (n == "CoordSysTransform"sv) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         if (name == "camera") {

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -93,11 +94,46 @@ static bool isNumberChar(int c) {
     return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
 }
 
+// The common short decimal, such as "-0.0312", exactly as from_chars reads it: at most 15
+// digits and a power of ten up to 22 are both exact doubles, so one correctly rounded multiply
+// or divide is the correctly rounded value (Clinger's fast path). Anything else is left.
+static bool fastDecimal(std::string_view number, double &value) {
+    static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const char *p = number.data(), *end = p + number.size();
+    bool negative = p < end && *p == '-';
+    p += negative;
+    uint64_t mantissa = 0;
+    int digits = 0, exponent = 0;
+    for (; p < end && *p >= '0' && *p <= '9'; ++p, ++digits)
+        mantissa = mantissa * 10 + uint64_t(*p - '0');
+    if (p < end && *p == '.')
+        for (++p; p < end && *p >= '0' && *p <= '9'; ++p, ++digits, --exponent)
+            mantissa = mantissa * 10 + uint64_t(*p - '0');
+    if (digits == 0 || digits > 15) return false;
+    if (p < end && (*p == 'e' || *p == 'E')) {
+        ++p;
+        bool minus = p < end && *p == '-';
+        p += p < end && (*p == '-' || *p == '+');
+        if (p == end) return false;
+        int e = 0;
+        for (; p < end && *p >= '0' && *p <= '9' && e < 1000; ++p) e = e * 10 + (*p - '0');
+        exponent += minus ? -e : e;
+    }
+    if (p != end || exponent < -22 || exponent > 22) return false;
+    double v = double(mantissa);  // exact: below 10^15
+    v = exponent < 0 ? v / powers[-exponent] : v * powers[exponent];
+    value = negative ? -v : v;
+    return true;
+}
+
 double Lexer::numberValue(std::string_view number) const {
+    double v = 0;
+    if (fastDecimal(number, v)) return v;  // finite and within float range by construction
     // from_chars rounds as strtod does, several times faster; strtod keeps the cases it
     // reads differently (a leading '+', out of range).
     const char *first = number.data(), *last = first + number.size();
-    double v = 0;
     auto [ptr, ec] = std::from_chars(first, last, v);
     if (number[0] == '+' || ec != std::errc() || ptr != last) {
         std::string text(number);  // strtod wants a terminated string

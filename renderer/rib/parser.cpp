@@ -1,7 +1,12 @@
 #include "renderer/rib/parser.h"
 
 #include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
+#include <thread>
 
 namespace penumbra {
 
@@ -14,9 +19,16 @@ void RibParser::parseFile(const std::string &path, const SourceLocation &from) {
     if (int(stack_.size()) >= MaxArchiveDepth)
         throw RibError(from, "ReadArchive nested deeper than " + std::to_string(MaxArchiveDepth));
     Lexer lexer(openRibStream(path, from), path == "-" ? "<stdin>" : path);
+    // Only regular files: a pipe's reader could wait forever for input after an error.
+    std::error_code ec;
+    bool pipelined = pipelined_ && path != "-" && fs::is_regular_file(path, ec) &&
+                     fs::file_size(path, ec) >= PipelineBytes && !ec;
     stack_.push_back(canonical);
     try {
-        parse(lexer);
+        if (pipelined)
+            parsePipelined(lexer);
+        else
+            parse(lexer);
     } catch (...) {
         stack_.pop_back();
         throw;
@@ -47,55 +59,169 @@ void RibParser::parseText(std::string_view text, const std::string &name) {
     parse(lexer);
 }
 
-void RibParser::parse(Lexer &lexer) {
-    Token tok = lexer.next();
-    while (tok.kind != Token::End) {
-        if (tok.kind != Token::Name) {
-            throw RibError(lexer.location(tok.line), tok.kind == Token::ArrayEnd
-                                                         ? "unbalanced ']'"
-                                                         : "expected a request name");
+namespace {
+
+// Requests one at a time from a lexer; the token after a request is its successor's name.
+class RequestReader {
+  public:
+    explicit RequestReader(Lexer &lexer) : lexer_(lexer), tok_(lexer.next()) {}
+
+    bool next(Request &req) {
+        if (tok_.kind == Token::End) return false;
+        if (tok_.kind != Token::Name) {
+            throw RibError(lexer_.location(tok_.line), tok_.kind == Token::ArrayEnd
+                                                           ? "unbalanced ']'"
+                                                           : "expected a request name");
         }
-        Request req;
-        req.name = tok.text;
-        req.where = lexer.location(tok.line);
-        tok = lexer.next();
-        while (tok.kind != Token::End && tok.kind != Token::Name) {
+        req.name = std::move(tok_.text);
+        req.where = lexer_.location(tok_.line);
+        req.args.clear();
+        tok_ = lexer_.next();
+        while (tok_.kind != Token::End && tok_.kind != Token::Name) {
             RibValue value;
-            if (tok.kind == Token::Number) {
+            if (tok_.kind == Token::Number) {
                 value.kind = RibValue::Number;
-                value.numbers.push_back(tok.number);
-            } else if (tok.kind == Token::String) {
+                value.numbers.push_back(tok_.number);
+            } else if (tok_.kind == Token::String) {
                 value.kind = RibValue::String;
-                value.strings.push_back(tok.text);
-            } else if (tok.kind == Token::ArrayBegin) {
-                int startLine = tok.line;
-                bool haveKind = false;
-                value.kind = RibValue::NumberArray;
-                while (true) {
-                    tok = lexer.next();
-                    if (tok.kind == Token::End || tok.kind == Token::Name ||
-                        tok.kind == Token::ArrayBegin)
-                        throw RibError(lexer.location(startLine), "unterminated array");
-                    if (tok.kind == Token::ArrayEnd) break;
-                    RibValue::Kind k =
-                        tok.kind == Token::Number ? RibValue::NumberArray : RibValue::StringArray;
-                    if (haveKind && k != value.kind)
-                        throw RibError(lexer.location(tok.line), "array mixes numbers and strings");
-                    value.kind = k;
-                    haveKind = true;
-                    if (tok.kind == Token::Number)
-                        value.numbers.push_back(tok.number);
-                    else
-                        value.strings.push_back(tok.text);
-                }
+                value.strings.push_back(std::move(tok_.text));
+            } else if (tok_.kind == Token::ArrayBegin) {
+                readArray(value);
             } else {
-                throw RibError(lexer.location(tok.line), "unbalanced ']'");
+                throw RibError(lexer_.location(tok_.line), "unbalanced ']'");
             }
             req.args.push_back(std::move(value));
-            tok = lexer.next();
+            tok_ = lexer_.next();
         }
-        handler_(req);
+        return true;
     }
+
+  private:
+    void readArray(RibValue &value) {
+        int startLine = tok_.line;
+        bool haveKind = false;
+        value.kind = RibValue::NumberArray;
+        // Numbers gather in a scratch array, so that each request allocates its own once.
+        numbers_.clear();
+        while (true) {
+            tok_ = lexer_.next();
+            if (tok_.kind == Token::End || tok_.kind == Token::Name ||
+                tok_.kind == Token::ArrayBegin)
+                throw RibError(lexer_.location(startLine), "unterminated array");
+            if (tok_.kind == Token::ArrayEnd) break;
+            RibValue::Kind k =
+                tok_.kind == Token::Number ? RibValue::NumberArray : RibValue::StringArray;
+            if (haveKind && k != value.kind)
+                throw RibError(lexer_.location(tok_.line), "array mixes numbers and strings");
+            value.kind = k;
+            haveKind = true;
+            if (tok_.kind == Token::Number)
+                numbers_.push_back(tok_.number);
+            else
+                value.strings.push_back(std::move(tok_.text));
+        }
+        value.numbers.assign(numbers_.begin(), numbers_.end());
+    }
+
+    Lexer &lexer_;
+    Token tok_;
+    std::vector<double> numbers_;
+};
+
+// Batches of requests from the lexing thread to the handling one. Bounded, so that a file is
+// never held whole; either side may stop the other.
+class RequestChannel {
+  public:
+    static constexpr size_t MaxBatches = 4;
+
+    // False once the handler has stopped: the lexer then stops too.
+    bool put(std::vector<Request> &&batch) {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return batches_.size() < MaxBatches || stopped_; });
+        if (stopped_) return false;
+        batches_.push_back(std::move(batch));
+        changed_.notify_all();
+        return true;
+    }
+    // The lexer's end: its error, if any, follows the requests read before it.
+    void finish(std::exception_ptr error) {
+        std::lock_guard lock(mutex_);
+        error_ = error;
+        finished_ = true;
+        changed_.notify_all();
+    }
+    // The next batch, or false after the last (then the lexer's error is thrown).
+    bool take(std::vector<Request> &batch) {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return !batches_.empty() || finished_; });
+        if (batches_.empty()) {
+            if (error_) std::rethrow_exception(error_);
+            return false;
+        }
+        batch = std::move(batches_.front());
+        batches_.pop_front();
+        changed_.notify_all();
+        return true;
+    }
+    void stop() {
+        std::lock_guard lock(mutex_);
+        stopped_ = true;
+        changed_.notify_all();
+    }
+
+  private:
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<std::vector<Request>> batches_;
+    std::exception_ptr error_;
+    bool finished_ = false, stopped_ = false;
+};
+
+}  // namespace
+
+void RibParser::parse(Lexer &lexer) {
+    RequestReader reader(lexer);
+    Request req;
+    while (reader.next(req)) handler_(req);
+}
+
+void RibParser::parsePipelined(Lexer &lexer) {
+    RequestChannel channel;
+    std::thread lexing([&] {
+        std::exception_ptr error;
+        std::vector<Request> batch;
+        try {
+            RequestReader reader(lexer);
+            size_t values = 0;
+            Request req;
+            while (reader.next(req)) {
+                for (const RibValue &v : req.args) values += v.size();
+                batch.push_back(std::move(req));
+                // A batch small enough to keep both threads busy, large enough to amortise
+                // the hand-over.
+                if (batch.size() >= 256 || values >= (1u << 16)) {
+                    if (!channel.put(std::move(batch))) return;
+                    batch = {};
+                    values = 0;
+                }
+            }
+        } catch (...) {
+            error = std::current_exception();
+        }
+        // The requests before an error are handled before it is thrown, as without a pipeline.
+        if (!batch.empty() && !channel.put(std::move(batch))) return;
+        channel.finish(error);
+    });
+    try {
+        std::vector<Request> batch;
+        while (channel.take(batch))
+            for (const Request &req : batch) handler_(req);
+    } catch (...) {
+        channel.stop();
+        lexing.join();
+        throw;
+    }
+    lexing.join();
 }
 
 }  // namespace penumbra

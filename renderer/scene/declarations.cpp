@@ -169,7 +169,10 @@ ParamList parseParamList(const Request &req, size_t first, const Declarations &d
         Param p;
         p.where = req.where;
         std::string inlineName;
-        if (auto inl = parseDeclaration(key.strings[0], &inlineName); inl && !inlineName.empty()) {
+        // An inline declaration ("uniform float Kd") has a space; a plain name needs no parse.
+        const bool mayBeInline = key.strings[0].find_first_of(" \t\n\r\f\v") != std::string::npos;
+        if (auto inl = mayBeInline ? parseDeclaration(key.strings[0], &inlineName) : std::nullopt;
+            inl && !inlineName.empty()) {
             p.name = inlineName;
             p.decl = *inl;
         } else if (const VarDecl *d = decls.find(key.strings[0])) {
