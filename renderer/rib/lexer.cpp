@@ -94,14 +94,14 @@ static bool isNumberChar(int c) {
     return (c >= '0' && c <= '9') || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E';
 }
 
-// The common short decimal, such as "-0.0312", exactly as from_chars reads it: at most 15
+// The common short decimal at p, such as "-0.0312", exactly as from_chars reads it: at most 15
 // digits and a power of ten up to 22 are both exact doubles, so one correctly rounded multiply
-// or divide is the correctly rounded value (Clinger's fast path). Anything else is left.
-static bool fastDecimal(std::string_view number, double &value) {
+// or divide is the correctly rounded value (Clinger's fast path). Returns where it ends, or
+// null for anything else (left to from_chars and strtod).
+static const char *fastDecimal(const char *p, const char *end, double &value) {
     static constexpr double powers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                         1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                         1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    const char *p = number.data(), *end = p + number.size();
     bool negative = p < end && *p == '-';
     p += negative;
     uint64_t mantissa = 0;
@@ -111,26 +111,27 @@ static bool fastDecimal(std::string_view number, double &value) {
     if (p < end && *p == '.')
         for (++p; p < end && *p >= '0' && *p <= '9'; ++p, ++digits, --exponent)
             mantissa = mantissa * 10 + uint64_t(*p - '0');
-    if (digits == 0 || digits > 15) return false;
+    if (digits == 0 || digits > 15) return nullptr;
     if (p < end && (*p == 'e' || *p == 'E')) {
         ++p;
         bool minus = p < end && *p == '-';
         p += p < end && (*p == '-' || *p == '+');
-        if (p == end) return false;
+        if (!(p < end && *p >= '0' && *p <= '9')) return nullptr;
         int e = 0;
         for (; p < end && *p >= '0' && *p <= '9' && e < 1000; ++p) e = e * 10 + (*p - '0');
         exponent += minus ? -e : e;
     }
-    if (p != end || exponent < -22 || exponent > 22) return false;
+    if (exponent < -22 || exponent > 22) return nullptr;
     double v = double(mantissa);  // exact: below 10^15
     v = exponent < 0 ? v / powers[-exponent] : v * powers[exponent];
     value = negative ? -v : v;
-    return true;
+    return p;
 }
 
 double Lexer::numberValue(std::string_view number) const {
     double v = 0;
-    if (fastDecimal(number, v)) return v;  // finite and within float range by construction
+    const char *end = number.data() + number.size();
+    if (fastDecimal(number.data(), end, v) == end) return v;  // finite, within float range
     // from_chars rounds as strtod does, several times faster; strtod keeps the cases it
     // reads differently (a leading '+', out of range).
     const char *first = number.data(), *last = first + number.size();
@@ -152,12 +153,14 @@ double Lexer::numberValue(std::string_view number) const {
 }
 
 Token Lexer::next() {
-    for (int c = peek(); c >= 0; c = peek()) {
-        if (c == '\n') {
+    // Blanks and comments, within the chunk but for a refill at its end.
+    while (cur_ < end_ || refill()) {
+        const char c = *cur_;
+        if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+            ++cur_;
+        } else if (c == '\n') {
             ++line_;
-            get();
-        } else if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
-            get();
+            ++cur_;
         } else if (c == '#') {
             while (peek() >= 0 && peek() != '\n') get();
         } else {
@@ -213,6 +216,12 @@ Token Lexer::next() {
     if ((c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.') {
         tok.kind = Token::Number;
         // A number wholly inside the chunk is read where it lies; one across a refill is copied.
+        // The short decimal in one pass, when nothing of the number follows where it ends.
+        if (const char *stop = fastDecimal(cur_, end_, tok.number);
+            stop && stop < end_ && !isNumberChar((unsigned char)*stop)) {
+            cur_ = stop;
+            return tok;
+        }
         const char *last = cur_;
         while (last < end_ && isNumberChar((unsigned char)*last)) ++last;
         if (last < end_ && last - cur_ <= MaxNumberBytes) {
