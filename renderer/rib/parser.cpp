@@ -132,7 +132,7 @@ class RequestReader {
 // never held whole; either side may stop the other.
 class RequestChannel {
   public:
-    static constexpr size_t MaxBatches = 4;
+    static constexpr size_t MaxBatches = 4, BatchRequests = 256, BatchValues = 1 << 16;
 
     // False once the handler has stopped: the lexer then stops too.
     bool put(std::vector<Request> &&batch) {
@@ -168,11 +168,29 @@ class RequestChannel {
         stopped_ = true;
         changed_.notify_all();
     }
+    // Handled batches go back to the lexer, which fills their requests again: each thread
+    // frees only what it allocated (freeing the other's blocks contends for its heap). One that
+    // held a large request is freed here instead of being kept.
+    void giveBack(std::vector<Request> &&batch) {
+        size_t values = 0;
+        for (const Request &r : batch)
+            for (const RibValue &v : r.args) values += v.size();
+        if (values > 2 * BatchValues) return;
+        std::lock_guard lock(mutex_);
+        if (spare_.size() < MaxBatches) spare_.push_back(std::move(batch));
+    }
+    std::vector<Request> spare() {
+        std::lock_guard lock(mutex_);
+        if (spare_.empty()) return {};
+        std::vector<Request> batch = std::move(spare_.front());
+        spare_.pop_front();
+        return batch;
+    }
 
   private:
     std::mutex mutex_;
     std::condition_variable changed_;
-    std::deque<std::vector<Request>> batches_;
+    std::deque<std::vector<Request>> batches_, spare_;
     std::exception_ptr error_;
     bool finished_ = false, stopped_ = false;
 };
@@ -190,32 +208,38 @@ void RibParser::parsePipelined(Lexer &lexer) {
     std::thread lexing([&] {
         std::exception_ptr error;
         std::vector<Request> batch;
+        size_t used = 0;  // requests of `batch` filled; those after are spares to fill
         try {
             RequestReader reader(lexer);
             size_t values = 0;
-            Request req;
-            while (reader.next(req)) {
-                for (const RibValue &v : req.args) values += v.size();
-                batch.push_back(std::move(req));
+            while (true) {
+                if (used == batch.size()) batch.emplace_back();
+                if (!reader.next(batch[used])) break;
+                for (const RibValue &v : batch[used++].args) values += v.size();
                 // A batch small enough to keep both threads busy, large enough to amortise
                 // the hand-over.
-                if (batch.size() >= 256 || values >= (1u << 16)) {
+                if (used >= RequestChannel::BatchRequests ||
+                    values >= RequestChannel::BatchValues) {
+                    batch.resize(used);
                     if (!channel.put(std::move(batch))) return;
-                    batch = {};
-                    values = 0;
+                    batch = channel.spare();
+                    used = values = 0;
                 }
             }
         } catch (...) {
             error = std::current_exception();
         }
+        batch.resize(used);
         // The requests before an error are handled before it is thrown, as without a pipeline.
         if (!batch.empty() && !channel.put(std::move(batch))) return;
         channel.finish(error);
     });
     try {
         std::vector<Request> batch;
-        while (channel.take(batch))
+        while (channel.take(batch)) {
             for (const Request &req : batch) handler_(req);
+            channel.giveBack(std::move(batch));
+        }
     } catch (...) {
         channel.stop();
         lexing.join();
