@@ -61,7 +61,8 @@ find_path(OSD_INCLUDE_DIR opensubdiv/bfr/surfaceFactory.h REQUIRED)
 
 # Penumbra::hider: the stochastic hider and the sample generators, scene-free, on GLM alone
 # (for people unit-testing a hiding stage; see examples/hider_unit_test).
-add_library(penumbra_hider STATIC renderer/hider/hider.cpp renderer/sampling/samples.cpp
+add_library(penumbra_hider STATIC renderer/hider/hider.cpp renderer/hider/lensbins.cpp
+  renderer/sampling/samples.cpp
   renderer/sampling/sobol.cpp renderer/sampling/adaptive.cpp)
 target_include_directories(penumbra_hider PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

@@ -227,3 +227,67 @@ TEST_CASE("every sample that sees a moving or defocused micropolygon finds it") 
         }
     CHECK(hits > 2000);  // the quads were seen: the comparison is not vacuous
 }
+
+TEST_CASE("a defocused grid's binned samples see what its micropolygons one at a time see") {
+    // A grid large enough, and defocused enough, that its samples are binned through the lens;
+    // the same micropolygons inserted one by one search their circles of confusion instead.
+    // Every sample's colour, alpha and depth agree to the bit, and so does the number of tests.
+    Rng rng(5);
+    for (int n : {2, 3, 4})
+        for (float z0 : {2.5f, 1.2f}) {  // behind and before the focal plane (z = 2)
+            const SampleSet S = test::makeSamples(48, 40, n, false, true, uint64_t(n));
+            HiderSettings hs;
+            hs.depthOfField = true;
+            hs.invFocalDistance = 0.5f;
+            hs.lensScaleX = 20, hs.lensScaleY = 16;
+            const int nu = 12, nv = 10, row = nu + 1;
+            const Vec2 origin(-4 + 34 * rng.uniform(), -3 + 28 * rng.uniform());
+            const float spacing = 1 + rng.uniform();
+            std::vector<Vec3> P;
+            std::vector<Color> Ci, Oi;
+            for (int j = 0; j <= nv; ++j)
+                for (int i = 0; i <= nu; ++i) {
+                    P.push_back(Vec3(origin.x + spacing * i + 0.3f * rng.uniform(),
+                                     origin.y + spacing * j + 0.3f * rng.uniform(),
+                                     z0 + (z0 > 2 ? 1.0f : 0.3f) * float(i + j) / (nu + nv)));
+                    Ci.push_back(Color(rng.uniform(), rng.uniform(), rng.uniform()) * 0.5f);
+                    Oi.push_back(Color(j < nv / 2 ? 1.0f : 0.5f));  // transparent fragments too
+                }
+            MicroGrid whole;
+            whole.nu = nu, whole.nv = nv;
+            whole.positions = {P.data()};
+            whole.Ci = Ci.data(), whole.Oi = Oi.data();
+            whole.smooth = true;
+            Hider binned(hs, S), alone(hs, S);
+            binned.insert(whole);
+            std::vector<Vec3> p(4);
+            std::vector<Color> c(4), o(4);
+            for (int j = 0; j < nv; ++j)
+                for (int i = 0; i < nu; ++i) {
+                    const int idx[4] = {j * row + i, j * row + i + 1, (j + 1) * row + i,
+                                        (j + 1) * row + i + 1};
+                    for (int k = 0; k < 4; ++k)
+                        p[k] = P[idx[k]], c[k] = Ci[idx[k]], o[k] = Oi[idx[k]];
+                    MicroGrid one;
+                    one.nu = one.nv = 1;
+                    one.positions = {p.data()};
+                    one.Ci = c.data(), one.Oi = o.data();
+                    one.smooth = true;
+                    alone.insert(one);
+                }
+            binned.resolve(), alone.resolve();
+            INFO("n " << n << " z0 " << z0);
+            CHECK(binned.counters().lensBinnedGrids == 1);
+            CHECK(alone.counters().lensBinnedGrids == 0);
+            CHECK(binned.counters().sampleTests == alone.counters().sampleTests);
+            CHECK(binned.counters().sampleHits > 200);  // the grid was seen
+            int differ = 0;
+            for (size_t s = 0; s < S.size(); ++s) {
+                const bool same = binned.alpha(s) == alone.alpha(s) &&
+                                  binned.depth(s) == alone.depth(s) &&
+                                  std::equal(binned.color(s), binned.color(s) + 3, alone.color(s));
+                differ += !same;
+            }
+            CHECK(differ == 0);
+        }
+}

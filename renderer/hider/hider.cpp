@@ -393,7 +393,45 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                    (y <= hiY + xsimd::max(v * lensLo, v * lensHi));
         };
     };
-    if (Lens && !Moving) {
+    if (Lens && !Moving && lensBinned_) {
+        // Defocus, the grid's samples binned by where they look at its middle lens weight: the
+        // bins near the bound, with the same test as below on their copies, lanes at once. Only
+        // samples of the pixels the widened bound touches, as below: the same samples, so the
+        // same hits.
+        const LensBins &B = lensBins_;
+        const float dw = std::max(std::abs(wlo - B.wmid), std::abs(whi - B.wmid));
+        const auto keep =
+            [
+                scaleX, scaleY, lensLo, lensHi, loX = FloatBatch(box.lo.x),
+                hiX = FloatBatch(box.hi.x), loY = FloatBatch(box.lo.y), hiY = FloatBatch(box.hi.y)
+            ](const float *xs, const float *ys, const float *us, const float *vs)
+                __attribute__((always_inline)) {
+            // shiftedLanes' operations (us, vs: lens offsets already times the lens scale).
+            const FloatBatch u = FloatBatch::load_unaligned(us), v = FloatBatch::load_unaligned(vs);
+            const FloatBatch x = FloatBatch::load_unaligned(xs), y = FloatBatch::load_unaligned(ys);
+            return (x >= loX + xsimd::min(u * lensLo, u * lensHi)) &
+                   (x <= hiX + xsimd::max(u * lensLo, u * lensHi)) &
+                   (y >= loY + xsimd::min(v * lensLo, v * lensHi)) &
+                   (y <= hiY + xsimd::max(v * lensLo, v * lensHi));
+        };
+        const uint32_t px0 = uint32_t(x0 - S.rect.x0), px1 = uint32_t(x1 - S.rect.x0),
+                       py0 = uint32_t(y0 - S.rect.y0), py1 = uint32_t(y1 - S.rect.y0);
+        B.forRuns(
+            box, std::abs(settings_.lensScaleX) * dw, std::abs(settings_.lensScaleY) * dw,
+            [&](uint32_t first, uint32_t end) __attribute__((always_inline)) {
+                for (uint32_t i = first; i < end; i += uint32_t(SampleLanes)) {
+                    const uint32_t n = std::min(uint32_t(SampleLanes), end - i);
+                    unsigned lanes =
+                        laneMask(keep(&B.x[i], &B.y[i], &B.u[i], &B.v[i])) & ((1u << n) - 1);
+                    for (; lanes; lanes &= lanes - 1) {
+                        const uint32_t at = i + unsigned(std::countr_zero(lanes));
+                        const uint32_t px = B.pixel[at] & 0xffff, py = B.pixel[at] >> 16;
+                        if (px >= px0 && px <= px1 && py >= py0 && py <= py1) gather(B.index[at]);
+                    }
+                }
+            });
+        testThroughLens();
+    } else if (Lens && !Moving) {
         // Defocus: each sample of the pixels the widened bound touches against the bound shifted
         // by its own lens position (tighter than one bound per lens stratum).
         const auto keep = shiftedLanes(box);
@@ -584,9 +622,47 @@ void Hider::hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s
     store(s, z, values, opaque, g.matte);
 }
 
+bool Hider::binThroughLens(const MicroGrid &g) {
+    const Vec3 *P = g.positions[0];
+    const size_t n = size_t(g.nu + 1) * size_t(g.nv + 1);
+    Bounds2f bound;
+    float zmin = Infinity, zmax = -Infinity;
+    for (size_t i = 0; i < n; ++i) {
+        bound.extend(Vec2(P[i]));
+        zmin = std::min(zmin, P[i].z), zmax = std::max(zmax, P[i].z);
+    }
+    if (!(zmin > 0 && zmax < Infinity && std::isfinite(bound.lo.x + bound.lo.y) &&
+          std::isfinite(bound.hi.x + bound.hi.y)))
+        return false;
+    const float wlo = settings_.invFocalDistance - 1 / zmin,
+                whi = settings_.invFocalDistance - 1 / zmax;
+    const float scale = std::max(std::abs(settings_.lensScaleX), std::abs(settings_.lensScaleY));
+    // Circles of confusion (radius) and the spread of the grid's lens weights, in pixels.
+    const float coc = scale * std::max(std::abs(wlo), std::abs(whi)),
+                spread = scale * (whi - wlo) * 0.5f;
+    // Pixels searched: each micropolygon's widened bound, against the bins' pixels once and a
+    // pixel or two of bins per micropolygon (a sample binned costs about as much as a batch).
+    const SampleSet &S = samples_;
+    auto clipped = [](float lo, float hi, int a, int b) {
+        return std::max(0.0f, std::min(hi, float(b)) - std::max(lo, float(a)) + 1);
+    };
+    const float reach = coc + spread;
+    const float binned = clipped(bound.lo.x - reach, bound.hi.x + reach, S.rect.x0, S.rect.x1) *
+                         clipped(bound.lo.y - reach, bound.hi.y + reach, S.rect.y0, S.rect.y1) *
+                         float(SampleLanes);
+    const float micropolygons = float(g.nu) * float(g.nv);
+    const float searched = micropolygons * (2 * coc + 2) * (2 * coc + 2),
+                near = micropolygons * (2 * spread + 3) * (2 * spread + 3);
+    if (!(binned + near < searched)) return false;
+    lensBins_.build(S, bound, wlo, whi, settings_.lensScaleX, settings_.lensScaleY);
+    ++counters_.lensBinnedGrids;
+    return true;
+}
+
 void Hider::insert(const MicroGrid &g) {
     bool moving = g.keyTimes.size() > 1 && samples_.shutterClose > samples_.shutterOpen;
     bool lens = settings_.depthOfField;
+    lensBinned_ = lens && !moving && binThroughLens(g);
     for (int j = 0; j < g.nv; ++j)
         for (int i = 0; i < g.nu; ++i) {
             if (g.skip && g.skip[j * g.nu + i]) continue;
@@ -644,7 +720,7 @@ size_t Hider::bytes() const {
     return heapBytes(opaqueZ_) + heapBytes(secondZ_) + heapBytes(opaqueValues_) +
            heapBytes(pixelMax_) + heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) +
            heapBytes(firstFragment_) + heapBytes(fragments_) + heapBytes(fragmentValues_) +
-           results_.bytes() + heapBytes(candidates_);
+           results_.bytes() + heapBytes(candidates_) + lensBins_.bytes();
 }
 
 }  // namespace penumbra

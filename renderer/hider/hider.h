@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "renderer/hider/depthfilter.h"
+#include "renderer/hider/lensbins.h"
 #include "renderer/sampling/samples.h"
 #include "renderer/util/math.h"
 
@@ -62,6 +63,7 @@ struct HiderSettings {
 
 struct HiderCounters {
     uint64_t micropolygons = 0, sampleTests = 0, sampleHits = 0;
+    uint64_t lensBinnedGrids = 0;  // static grids seen through the lens by binned samples
 };
 
 class Hider {
@@ -95,6 +97,9 @@ class Hider {
     void store(size_t sample, float z, const float *values, bool opaque, bool matte);
     template <bool Moving, bool Lens>
     void insertMicropolygon(const MicroGrid &g, int i, int j);
+    // Bins the samples for a static grid seen through the lens, when that costs less than
+    // searching each micropolygon's circle of confusion: true when it did.
+    bool binThroughLens(const MicroGrid &g);
     // A sample hit at bilinear (u, v) and depth z: interpolate the values and store them.
     void hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s, bool opaque);
 
@@ -113,6 +118,8 @@ class Hider {
     HiderCounters counters_;
     std::vector<float> scratch_;
     std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
+    LensBins lensBins_;
+    bool lensBinned_ = false;  // lensBins_ holds the grid being inserted
 };
 
 }  // namespace penumbra

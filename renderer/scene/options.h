@@ -88,7 +88,7 @@ struct Options {
     // Option "accuracy": overrides of the sampling and dicing settings (renderer/scene/accuracy).
     AccuracyOverrides accuracy;
     // Limits
-    int bucketX = 16, bucketY = 16;
+    int bucketX = 32, bucketY = 32;
     int gridSize = 256;
     int eyeSplits = 48;
     // Option "limits" "memory" (MB): what one frame may hold; larger is a FILE:LINE error.

@@ -1,0 +1,78 @@
+#include "renderer/hider/lensbins.h"
+
+namespace penumbra {
+
+void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float whi, float scaleX,
+                     float scaleY) {
+    const float sx = std::abs(scaleX), sy = std::abs(scaleY);
+    wmid = 0.5f * (wlo + whi);
+    // Lens offsets lie on the unit disk: no sample shifts by more than `reach` lens weights.
+    const float reach = std::max(std::abs(wlo), std::abs(whi));
+    const float extent = std::max({std::abs(bound.lo.x), std::abs(bound.hi.x), std::abs(bound.lo.y),
+                                   std::abs(bound.hi.y)}) +
+                         std::max(sx, sy) * reach;
+    margin = 1e-2f + 1e-5f * extent;
+    // Shifted positions that can fall on the bound, and the pixels whose samples can shift there
+    // (the cells go no farther than those pixels reach).
+    const float lx = sx * (whi - wlo) * 0.5f + margin, ly = sy * (whi - wlo) * 0.5f + margin;
+    const float rx = sx * reach + margin, ry = sy * reach + margin;
+    const float reachLoX = float(S.rect.x0) - rx - 1, reachHiX = float(S.rect.x1) + rx + 1;
+    const float reachLoY = float(S.rect.y0) - ry - 1, reachHiY = float(S.rect.y1) + ry + 1;
+    x0 = int(std::floor(std::max(bound.lo.x - lx, reachLoX)));
+    y0 = int(std::floor(std::max(bound.lo.y - ly, reachLoY)));
+    width = std::max(0, int(std::floor(std::min(bound.hi.x + lx, reachHiX))) - x0 + 1);
+    height = std::max(0, int(std::floor(std::min(bound.hi.y + ly, reachHiY))) - y0 + 1);
+    const int px0 = std::max(S.rect.x0, int(std::floor(bound.lo.x - lx - rx))),
+              px1 = std::min(S.rect.x1 - 1, int(std::floor(bound.hi.x + lx + rx)));
+    const int py0 = std::max(S.rect.y0, int(std::floor(bound.lo.y - ly - ry))),
+              py1 = std::min(S.rect.y1 - 1, int(std::floor(bound.hi.y + ly + ry)));
+    const size_t cells = size_t(width) * size_t(height);
+    start.assign(cells + 1, 0);
+    const int N = S.perPixel;
+    const size_t pixelsX = size_t(std::max(0, px1 - px0 + 1)),
+                 candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * N : 0;
+    // Each candidate's cell (or none), counted per cell; then placed cell by cell.
+    constexpr uint32_t None = ~0u;
+    cell_.resize(candidates);
+    size_t i = 0;
+    for (int py = py0; py <= py1 && candidates; ++py)
+        for (int px = px0; px <= px1; ++px, i += size_t(N)) {
+            const size_t p = S.pixelIndex(px, py);
+            if (!S.isActive(p)) {
+                std::fill_n(&cell_[i], N, None);
+                continue;
+            }
+            const float *xs = &S.x[p * N], *ys = &S.y[p * N], *us = &S.lensU[p * N],
+                        *vs = &S.lensV[p * N];
+            for (int k = 0; k < N; ++k) {
+                const float cx = std::floor(xs[k] - us[k] * scaleX * wmid) - float(x0),
+                            cy = std::floor(ys[k] - vs[k] * scaleY * wmid) - float(y0);
+                const bool in = cx >= 0 && cx < float(width) && cy >= 0 && cy < float(height);
+                const uint32_t c = in ? uint32_t(cy) * uint32_t(width) + uint32_t(cx) : None;
+                cell_[i + size_t(k)] = c;
+                start[in ? c + 1 : cells] += in;
+            }
+        }
+    for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+    const size_t n = cells ? start[cells] : 0;
+    // (Resized, not refilled: the padding is read, never used.)
+    index.resize(n + Padding), pixel.resize(n + Padding);
+    x.resize(n + Padding), y.resize(n + Padding), u.resize(n + Padding), v.resize(n + Padding);
+    cursor_.assign(start.begin(), start.end() - 1);
+    i = 0;
+    for (int py = py0; py <= py1 && candidates; ++py)
+        for (int px = px0; px <= px1; ++px) {
+            const size_t p = S.pixelIndex(px, py);
+            const uint32_t at0 = uint32_t(px - S.rect.x0) | uint32_t(py - S.rect.y0) << 16;
+            for (size_t s = p * N, e = s + size_t(N); s < e; ++s, ++i) {
+                const uint32_t c = cell_[i];
+                if (c == None) continue;
+                const uint32_t at = cursor_[c]++;
+                index[at] = uint32_t(s), pixel[at] = at0;
+                x[at] = S.x[s], y[at] = S.y[s];
+                u[at] = S.lensU[s] * scaleX, v[at] = S.lensV[s] * scaleY;
+            }
+        }
+}
+
+}  // namespace penumbra
