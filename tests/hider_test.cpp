@@ -291,3 +291,86 @@ TEST_CASE("a defocused grid's binned samples see what its micropolygons one at a
             CHECK(differ == 0);
         }
 }
+
+TEST_CASE(
+    "a moving grid's samples binned by time stratum see what its micropolygons one at a time see") {
+    // A grid moving far (and through the lens) has its samples binned per pair of time strata,
+    // each vertex bounded over each stratum; one-micropolygon grids search their intervals.
+    // Every sample's colour, alpha and depth agree to the bit. Two keys, or three with a turn.
+    Rng rng(9);
+    for (int n : {2, 3, 4})
+        for (int effects : {1, 3})
+            for (int keys : {2, 3}) {
+                const bool lens = effects & 2;
+                const SampleSet S = test::makeSamples(64, 48, n, true, lens, uint64_t(n + keys));
+                HiderSettings hs;
+                hs.depthOfField = lens;
+                hs.invFocalDistance = 0.5f;
+                hs.lensScaleX = hs.lensScaleY = lens ? 12.0f : 0.0f;
+                const int nu = 10, nv = 8, row = nu + 1;
+                const size_t vertices = size_t(row) * (nv + 1);
+                const Vec2 origin(22 + 8 * rng.uniform(), 8 + 20 * rng.uniform());
+                // Far enough that the bins cost less than the search.
+                const Vec2 motion((rng.uniform() < 0.5f ? -1 : 1) * (20 + 8 * rng.uniform()),
+                                  10 * (rng.uniform() - 0.5f));
+                std::vector<float> times;
+                for (int k = 0; k < keys; ++k) times.push_back(float(k) / float(keys - 1));
+                std::vector<std::vector<Vec3>> P(static_cast<size_t>(keys));
+                std::vector<Color> Ci, Oi;
+                for (int j = 0; j <= nv; ++j)
+                    for (int i = 0; i <= nu; ++i) {
+                        const Vec2 at =
+                            origin + Vec2(i + 0.2f * rng.uniform(), j + 0.2f * rng.uniform());
+                        for (int k = 0; k < keys; ++k) {
+                            // The middle key turns aside.
+                            const Vec2 d = motion * times[size_t(k)] +
+                                           (k == 1 && keys == 3 ? Vec2(-motion.y, motion.x) * 0.3f
+                                                                : Vec2(0.0f));
+                            P[size_t(k)].push_back(
+                                Vec3(at + d, 3 + 0.3f * float(i + j + k) / (nu + nv)));
+                        }
+                        Ci.push_back(Color(rng.uniform(), rng.uniform(), rng.uniform()) * 0.5f);
+                        Oi.push_back(Color(i < nu / 2 ? 1.0f : 0.5f));
+                    }
+                MicroGrid whole;
+                whole.nu = nu, whole.nv = nv;
+                whole.keyTimes = times;
+                for (const auto &key : P) whole.positions.push_back(key.data());
+                whole.Ci = Ci.data(), whole.Oi = Oi.data();
+                whole.smooth = true;
+                Hider binned(hs, S), alone(hs, S);
+                binned.insert(whole);
+                std::vector<std::vector<Vec3>> p(static_cast<size_t>(keys), std::vector<Vec3>(4));
+                std::vector<Color> c(4), o(4);
+                for (int j = 0; j < nv; ++j)
+                    for (int i = 0; i < nu; ++i) {
+                        const int idx[4] = {j * row + i, j * row + i + 1, (j + 1) * row + i,
+                                            (j + 1) * row + i + 1};
+                        MicroGrid one;
+                        one.nu = one.nv = 1;
+                        one.keyTimes = times;
+                        for (int k = 0; k < keys; ++k) {
+                            for (int v = 0; v < 4; ++v)
+                                p[size_t(k)][size_t(v)] = P[size_t(k)][size_t(idx[v])];
+                            one.positions.push_back(p[size_t(k)].data());
+                        }
+                        for (int v = 0; v < 4; ++v)
+                            c[size_t(v)] = Ci[idx[v]], o[size_t(v)] = Oi[idx[v]];
+                        one.Ci = c.data(), one.Oi = o.data();
+                        one.smooth = true;
+                        alone.insert(one);
+                    }
+                binned.resolve(), alone.resolve();
+                INFO("n " << n << " lens " << lens << " keys " << keys << " vertices " << vertices);
+                CHECK(binned.counters().movingBinnedGrids == 1);
+                CHECK(alone.counters().movingBinnedGrids == 0);
+                CHECK(binned.counters().sampleHits == alone.counters().sampleHits);
+                CHECK(binned.counters().sampleHits > 200);  // the grid was seen
+                int differ = 0;
+                for (size_t s = 0; s < S.size(); ++s)
+                    differ +=
+                        !(binned.alpha(s) == alone.alpha(s) && binned.depth(s) == alone.depth(s) &&
+                          std::equal(binned.color(s), binned.color(s) + 3, alone.color(s)));
+                CHECK(differ == 0);
+            }
+}

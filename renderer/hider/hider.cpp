@@ -11,6 +11,20 @@
 
 namespace penumbra {
 
+namespace {
+
+// Lanes of samples at (x, y) inside the bound lo..hi shifted by their lens offsets (u, v, times
+// the lens scale) at lens weights between wlo and whi.
+inline __attribute__((always_inline)) FloatBatch::batch_bool_type insideShifted(
+    const FloatBatch &x, const FloatBatch &y, const FloatBatch &u, const FloatBatch &v,
+    const FloatBatch &loX, const FloatBatch &hiX, const FloatBatch &loY, const FloatBatch &hiY,
+    const FloatBatch &wlo, const FloatBatch &whi) {
+    return (x >= loX + xsimd::min(u * wlo, u * whi)) & (x <= hiX + xsimd::max(u * wlo, u * whi)) &
+           (y >= loY + xsimd::min(v * wlo, v * whi)) & (y <= hiY + xsimd::max(v * wlo, v * whi));
+}
+
+}  // namespace
+
 Hider::Hider(const HiderSettings &settings, const SampleSet &samples)
     : settings_(settings),
       samples_(samples),
@@ -73,7 +87,7 @@ float Hider::occlusionDepth(const Bounds2f &raster) {
     return farthest;
 }
 
-template <bool Moving, bool Lens>
+template <bool Moving, bool Lens, bool Binned>
 void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     const int row = g.nu + 1;
     const int idx[4] = {j * row + i, j * row + i + 1, (j + 1) * row + i, (j + 1) * row + i + 1};
@@ -387,50 +401,67 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                              v = FloatBatch::load_unaligned(&S.lensV[s]) * scaleY;
             const FloatBatch x = FloatBatch::load_unaligned(&S.x[s]),
                              y = FloatBatch::load_unaligned(&S.y[s]);
-            return (x >= loX + xsimd::min(u * lensLo, u * lensHi)) &
-                   (x <= hiX + xsimd::max(u * lensLo, u * lensHi)) &
-                   (y >= loY + xsimd::min(v * lensLo, v * lensHi)) &
-                   (y <= hiY + xsimd::max(v * lensLo, v * lensHi));
+            return insideShifted(x, y, u, v, loX, hiX, loY, hiY, lensLo, lensHi);
         };
     };
-    if (Lens && !Moving && lensBinned_) {
-        // Defocus, the grid's samples binned by where they look at its middle lens weight: the
-        // bins near the bound, with the same test as below on their copies, lanes at once. Only
-        // samples of the pixels the widened bound touches, as below: the same samples, so the
-        // same hits.
-        const LensBins &B = lensBins_;
-        const float dw = std::max(std::abs(wlo - B.wmid), std::abs(whi - B.wmid));
-        const auto keep =
-            [
-                scaleX, scaleY, lensLo, lensHi, loX = FloatBatch(box.lo.x),
-                hiX = FloatBatch(box.hi.x), loY = FloatBatch(box.lo.y), hiY = FloatBatch(box.hi.y)
-            ](const float *xs, const float *ys, const float *us, const float *vs)
-                __attribute__((always_inline)) {
-            // shiftedLanes' operations (us, vs: lens offsets already times the lens scale).
-            const FloatBatch u = FloatBatch::load_unaligned(us), v = FloatBatch::load_unaligned(vs);
-            const FloatBatch x = FloatBatch::load_unaligned(xs), y = FloatBatch::load_unaligned(ys);
-            return (x >= loX + xsimd::min(u * lensLo, u * lensHi)) &
-                   (x <= hiX + xsimd::max(u * lensLo, u * lensHi)) &
-                   (y >= loY + xsimd::min(v * lensLo, v * lensHi)) &
-                   (y <= hiY + xsimd::max(v * lensLo, v * lensHi));
+    // Gathers the binned samples of B that bound b (shifted by each one's lens position) lets
+    // through, with the operations of shiftedLanes or insideLanes on the bins' copies, lanes at
+    // once, if they lie in pixels px0..px1 x py0..py1: the samples the pixel search below would
+    // gather from those pixels, so the same hits.
+    auto gatherBinned = [&](const LensBins &B, const Bounds2f &b, int px0, int px1, int py0,
+                            int py1) __attribute__((always_inline)) {
+        const FloatBatch loX(b.lo.x), hiX(b.hi.x), loY(b.lo.y), hiY(b.hi.y);
+        auto keep = [&](uint32_t i) __attribute__((always_inline)) {
+            const FloatBatch x = FloatBatch::load_unaligned(&B.x[i]),
+                             y = FloatBatch::load_unaligned(&B.y[i]);
+            if constexpr (Lens) {
+                // (B.u, B.v: lens offsets already times the lens scale.)
+                return insideShifted(x, y, FloatBatch::load_unaligned(&B.u[i]),
+                                     FloatBatch::load_unaligned(&B.v[i]), loX, hiX, loY, hiY,
+                                     lensLo, lensHi);
+            } else {
+                return (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
+            }
         };
-        const uint32_t px0 = uint32_t(x0 - S.rect.x0), px1 = uint32_t(x1 - S.rect.x0),
-                       py0 = uint32_t(y0 - S.rect.y0), py1 = uint32_t(y1 - S.rect.y0);
+        const uint32_t cx0 = uint32_t(px0 - S.rect.x0), cx1 = uint32_t(px1 - S.rect.x0),
+                       cy0 = uint32_t(py0 - S.rect.y0), cy1 = uint32_t(py1 - S.rect.y0);
+        const float dw = std::max(std::abs(wlo - B.wmid), std::abs(whi - B.wmid));
         B.forRuns(
-            box, std::abs(settings_.lensScaleX) * dw, std::abs(settings_.lensScaleY) * dw,
+            b, Lens ? std::abs(settings_.lensScaleX) * dw : 0.0f,
+            Lens ? std::abs(settings_.lensScaleY) * dw : 0.0f,
             [&](uint32_t first, uint32_t end) __attribute__((always_inline)) {
                 for (uint32_t i = first; i < end; i += uint32_t(SampleLanes)) {
                     const uint32_t n = std::min(uint32_t(SampleLanes), end - i);
-                    unsigned lanes =
-                        laneMask(keep(&B.x[i], &B.y[i], &B.u[i], &B.v[i])) & ((1u << n) - 1);
-                    for (; lanes; lanes &= lanes - 1) {
+                    for (unsigned lanes = laneMask(keep(i)) & ((1u << n) - 1); lanes;
+                         lanes &= lanes - 1) {
                         const uint32_t at = i + unsigned(std::countr_zero(lanes));
                         const uint32_t px = B.pixel[at] & 0xffff, py = B.pixel[at] >> 16;
-                        if (px >= px0 && px <= px1 && py >= py0 && py <= py1) gather(B.index[at]);
+                        if (px >= cx0 && px <= cx1 && py >= cy0 && py <= cy1) gather(B.index[at]);
                     }
                 }
             });
+    };
+    if constexpr (Lens && !Moving && Binned) {
+        // Defocus, the grid's samples binned by where they look at its middle lens weight.
+        gatherBinned(lensBins_, box, x0, x1, y0, y1);
         testThroughLens();
+    } else if constexpr (Moving && Binned) {
+        // Motion, the grid's samples binned per time stratum: each stratum's bound from its
+        // corners' (through the lens, widened as below).
+        const size_t vertices = size_t(g.nu + 1) * size_t(g.nv + 1);
+        for (size_t q = 0; q < size_t(strata_); ++q) {
+            const Bounds2f *vb = &strataVertexBounds_[q * vertices];
+            Bounds2f b = vb[idx[0]];
+            for (int c = 1; c < 4; ++c) b.extend(vb[idx[c]]);
+            Bounds2f all = b;
+            if (Lens) all.lo -= coc, all.hi += coc;
+            const int ax0 = std::max(x0, int(std::floor(all.lo.x))),
+                      ax1 = std::min(x1, int(std::floor(all.hi.x)));
+            const int ay0 = std::max(y0, int(std::floor(all.lo.y))),
+                      ay1 = std::min(y1, int(std::floor(all.hi.y)));
+            if (ax0 <= ax1 && ay0 <= ay1) gatherBinned(strataBins_[q], b, ax0, ax1, ay0, ay1);
+        }
+        testMoving();
     } else if (Lens && !Moving) {
         // Defocus: each sample of the pixels the widened bound touches against the bound shifted
         // by its own lens position (tighter than one bound per lens stratum).
@@ -456,10 +487,11 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         // too while it stays in front of the eye. `behind`: every vertex is behind the eye
         // throughout (then no sample of that stretch can see it); `open`: some vertex crosses
         // the eye plane (then the bound is the whole bucket).
-        auto stretch = [&](float ta, float tb, bool *behind, bool *open) {
+        auto stretch = [&](float ta, float tb, bool *behind, bool *open)
+            __attribute__((always_inline)) {
             Bounds2f b;
             *behind = true, *open = false;
-            auto addTime = [&](float t) {
+            auto addTime = [&](float t) __attribute__((always_inline)) {
                 int k;
                 float f;
                 findKey(g.keyTimes, t, &k, &f);
@@ -654,27 +686,146 @@ bool Hider::binThroughLens(const MicroGrid &g) {
     const float searched = micropolygons * (2 * coc + 2) * (2 * coc + 2),
                 near = micropolygons * (2 * spread + 3) * (2 * spread + 3);
     if (!(binned + near < searched)) return false;
-    lensBins_.build(S, bound, wlo, whi, settings_.lensScaleX, settings_.lensScaleY);
+    lensBins_.build(S, bound, wlo, whi, settings_.lensScaleX, settings_.lensScaleY, 0, S.perPixel);
     ++counters_.lensBinnedGrids;
+    return true;
+}
+
+template <bool Lens>
+bool Hider::binMoving(const MicroGrid &g) {
+    const SampleSet &S = samples_;
+    const int N = S.perPixel, keys = int(g.keyTimes.size());
+    const int micropolygons = g.nu * g.nv;
+    // Small grids cost less searched; very many samples per pixel would keep too many bins.
+    if (!S.timeOrdered || micropolygons < 4 || N > 64) return false;
+    const bool cam = !g.cameraPositions.empty();
+    const size_t vertices = size_t(g.nu + 1) * size_t(g.nv + 1);
+    // Every vertex at the strata's ends, as insertMicropolygon places it; none may pass behind
+    // the eye (that grid takes the search, which bounds such stretches on its own).
+    const float dur = S.shutterClose - S.shutterOpen;
+    auto placeAt = [&](float t, Vec2 *out) {
+        int k;
+        float f;
+        findKey(g.keyTimes, t, &k, &f);
+        const int k1 = std::min(k + 1, keys - 1);
+        for (size_t v = 0; v < vertices; ++v) {
+            if (cam) {
+                const Vec3 p = lerp(g.cameraPositions[k][v], g.cameraPositions[k1][v], f);
+                if (p.z < settings_.projection.eyeEpsilon) return false;
+                out[v] = Vec2(settings_.projection(p));
+            } else {
+                out[v] = Vec2(lerp(g.positions[k][v], g.positions[k1][v], f));
+            }
+        }
+        return true;
+    };
+    strataPositions_.resize(3 * vertices);
+    // Two time strata per set of bins (three when N is odd): one alone costs more in bounds and
+    // short runs than its tighter bounds save, more lets the bound grow with the motion.
+    const int per = N % 2 == 0 ? 2 : N % 3 == 0 ? 3 : N, slots = N / per;
+    if (slots < 2) return false;
+    // The depth range over the keys, for the lens weights (insertMicropolygon's, per grid), and
+    // the raster bounds at the first and last keys.
+    float zmin = Infinity, zmax = -Infinity;
+    Bounds2f first, last;
+    for (int k = 0; k < keys; ++k)
+        for (size_t v = 0; v < vertices; ++v) {
+            const Vec3 &p = g.positions[k][v];
+            const float z = cam ? g.cameraPositions[k][v].z : p.z;
+            zmin = std::min(zmin, z), zmax = std::max(zmax, z);
+            if (k == 0) first.extend(Vec2(p));
+            if (k == keys - 1) last.extend(Vec2(p));
+        }
+    float wlo = 0, whi = 0;
+    if (Lens) {
+        wlo = settings_.invFocalDistance - 1 / zmin, whi = settings_.invFocalDistance - 1 / zmax;
+        if (!(std::isfinite(wlo) && std::isfinite(whi))) return false;
+    }
+    // What each costs, in batches of lanes tested, from the grid's size and motion: the search
+    // (insertMicropolygon's intervals, each widened by the circle of confusion) against placing
+    // the vertices, binning the samples and searching a stratum's bins per micropolygon.
+    {
+        const Vec2 size = first.hi - first.lo,
+                   motion = glm::abs((last.lo + last.hi) - (first.lo + first.hi)) * 0.5f;
+        if (!(std::isfinite(size.x + size.y + motion.x + motion.y))) return false;
+        const float scale =
+            Lens ? std::max(std::abs(settings_.lensScaleX), std::abs(settings_.lensScaleY)) : 0;
+        const float coc = scale * std::max(std::abs(wlo), std::abs(whi)),
+                    spread = scale * (whi - wlo) * 0.5f;
+        const float m = std::sqrt(size.x * size.y / float(micropolygons));  // one's size
+        const int most = std::max(1, (Lens ? N : 2 * N) / int(SampleLanes));
+        const float iv = float(std::clamp(int((m + std::max(motion.x, motion.y)) / 2), 1, most));
+        // (A searched batch, with its pixel's early depth test, costs about three binned ones.)
+        const float searched = 3 * float(micropolygons) * iv * (m + motion.x / iv + 2 * coc + 1) *
+                               (m + motion.y / iv + 2 * coc + 1) *
+                               std::max(1.0f, float(N) / iv / float(SampleLanes));
+        const float q = float(slots), lanes = float(SampleLanes);
+        const float near = float(micropolygons) * q *
+                           ((m + motion.x / q + 2 * spread + 2) *
+                                (m + motion.y / q + 2 * spread + 2) * per / lanes +
+                            3);
+        const float binned = q * (size.x + motion.x / q + 2 * (coc + spread) + 2) *
+                                 (size.y + motion.y / q + 2 * (coc + spread) + 2) * per * 2 +
+                             (q + 1) * float(vertices) * 4;
+        // Micropolygons of several pixels (coarse dicing of fast motion) search well as they are,
+        // unless the lens blurs them more.
+        if (!((m <= 2 || m < coc) && binned + near < searched)) return false;
+    }
+    strata_ = slots;
+    strataVertexBounds_.resize(size_t(slots) * vertices);
+    if (strataBins_.size() < size_t(slots)) strataBins_.resize(size_t(slots));
+    Vec2 *ends[2] = {strataPositions_.data(), strataPositions_.data() + vertices},
+         *key = strataPositions_.data() + 2 * vertices;
+    for (int q = 0; q < slots; ++q) {
+        // The stretch of time stratum q, as insertMicropolygon's intervals take it (its start is
+        // the last one's end).
+        const float ta = S.shutterOpen + dur * (q * per) / N,
+                    tb = S.shutterOpen + dur * ((q + 1) * per) / N;
+        if (q > 0) std::swap(ends[0], ends[1]);
+        if ((q == 0 && !placeAt(ta, ends[0])) || !placeAt(tb, ends[1])) return false;
+        Bounds2f *vb = &strataVertexBounds_[size_t(q) * vertices];
+        Bounds2f grid;
+        for (size_t v = 0; v < vertices; ++v) {
+            vb[v] = Bounds2f{glm::min(ends[0][v], ends[1][v]), glm::max(ends[0][v], ends[1][v])};
+            grid.extend(vb[v]);
+        }
+        for (float kt : g.keyTimes)
+            if (kt > ta && kt < tb) {
+                if (!placeAt(kt, key)) return false;
+                for (size_t v = 0; v < vertices; ++v) vb[v].extend(key[v]), grid.extend(vb[v]);
+            }
+        if (!(std::isfinite(grid.lo.x + grid.lo.y) && std::isfinite(grid.hi.x + grid.hi.y)))
+            return false;
+        strataBins_[size_t(q)].build(S, grid, wlo, whi, Lens ? settings_.lensScaleX : 0.0f,
+                                     Lens ? settings_.lensScaleY : 0.0f, q * per, per);
+    }
+    ++counters_.movingBinnedGrids;
     return true;
 }
 
 void Hider::insert(const MicroGrid &g) {
     bool moving = g.keyTimes.size() > 1 && samples_.shutterClose > samples_.shutterOpen;
     bool lens = settings_.depthOfField;
-    lensBinned_ = lens && !moving && binThroughLens(g);
-    for (int j = 0; j < g.nv; ++j)
-        for (int i = 0; i < g.nu; ++i) {
-            if (g.skip && g.skip[j * g.nu + i]) continue;
-            if (moving && lens)
-                insertMicropolygon<true, true>(g, i, j);
-            else if (moving)
-                insertMicropolygon<true, false>(g, i, j);
-            else if (lens)
-                insertMicropolygon<false, true>(g, i, j);
-            else
-                insertMicropolygon<false, false>(g, i, j);
-        }
+    auto each = [&](auto &&insertOne) {
+        for (int j = 0; j < g.nv; ++j)
+            for (int i = 0; i < g.nu; ++i)
+                if (!(g.skip && g.skip[j * g.nu + i])) insertOne(i, j);
+    };
+    // (The binned forms are instances of their own, so the searches' code stays as it was.)
+    if (moving && lens && binMoving<true>(g))
+        each([&](int i, int j) { insertMicropolygon<true, true, true>(g, i, j); });
+    else if (moving && lens)
+        each([&](int i, int j) { insertMicropolygon<true, true, false>(g, i, j); });
+    else if (moving && binMoving<false>(g))
+        each([&](int i, int j) { insertMicropolygon<true, false, true>(g, i, j); });
+    else if (moving)
+        each([&](int i, int j) { insertMicropolygon<true, false, false>(g, i, j); });
+    else if (lens && binThroughLens(g))
+        each([&](int i, int j) { insertMicropolygon<false, true, true>(g, i, j); });
+    else if (lens)
+        each([&](int i, int j) { insertMicropolygon<false, true, false>(g, i, j); });
+    else
+        each([&](int i, int j) { insertMicropolygon<false, false, false>(g, i, j); });
 }
 
 void Hider::resolve() {

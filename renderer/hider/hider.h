@@ -63,7 +63,8 @@ struct HiderSettings {
 
 struct HiderCounters {
     uint64_t micropolygons = 0, sampleTests = 0, sampleHits = 0;
-    uint64_t lensBinnedGrids = 0;  // static grids seen through the lens by binned samples
+    uint64_t lensBinnedGrids = 0;    // static grids seen through the lens by binned samples
+    uint64_t movingBinnedGrids = 0;  // moving grids tested by binned samples
 };
 
 class Hider {
@@ -95,11 +96,16 @@ class Hider {
         size_t values;  // offset into fragmentValues_: Ci (3), Oi (3), channels
     };
     void store(size_t sample, float z, const float *values, bool opaque, bool matte);
-    template <bool Moving, bool Lens>
+    // Binned: the grid's samples are binned (lensBins_ or strataBins_) instead of searched.
+    template <bool Moving, bool Lens, bool Binned>
     void insertMicropolygon(const MicroGrid &g, int i, int j);
     // Bins the samples for a static grid seen through the lens, when that costs less than
     // searching each micropolygon's circle of confusion: true when it did.
     bool binThroughLens(const MicroGrid &g);
+    // Bins the samples for a moving grid by time stratum (and lens), with each vertex's bound
+    // over each stratum, when that costs less than searching each micropolygon's intervals.
+    template <bool Lens>
+    bool binMoving(const MicroGrid &g);
     // A sample hit at bilinear (u, v) and depth z: interpolate the values and store them.
     void hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s, bool opaque);
 
@@ -119,7 +125,11 @@ class Hider {
     std::vector<float> scratch_;
     std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
     LensBins lensBins_;
-    bool lensBinned_ = false;  // lensBins_ holds the grid being inserted
+    // A moving grid's: per time stratum, its samples binned and each vertex's raster bound.
+    std::vector<LensBins> strataBins_;
+    std::vector<Bounds2f> strataVertexBounds_;
+    std::vector<Vec2> strataPositions_;  // scratch: vertices at the strata's ends
+    int strata_ = 0;  // how many of strataBins_ the grid uses
 };
 
 }  // namespace penumbra

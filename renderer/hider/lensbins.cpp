@@ -3,7 +3,7 @@
 namespace penumbra {
 
 void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float whi, float scaleX,
-                     float scaleY) {
+                     float scaleY, int first, int count) {
     const float sx = std::abs(scaleX), sy = std::abs(scaleY);
     wmid = 0.5f * (wlo + whi);
     // Lens offsets lie on the unit disk: no sample shifts by more than `reach` lens weights.
@@ -30,21 +30,20 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     start.assign(cells + 1, 0);
     const int N = S.perPixel;
     const size_t pixelsX = size_t(std::max(0, px1 - px0 + 1)),
-                 candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * N : 0;
+                 candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * count : 0;
     // Each candidate's cell (or none), counted per cell; then placed cell by cell.
     constexpr uint32_t None = ~0u;
     cell_.resize(candidates);
     size_t i = 0;
     for (int py = py0; py <= py1 && candidates; ++py)
-        for (int px = px0; px <= px1; ++px, i += size_t(N)) {
-            const size_t p = S.pixelIndex(px, py);
+        for (int px = px0; px <= px1; ++px, i += size_t(count)) {
+            const size_t p = S.pixelIndex(px, py), s0 = p * N + size_t(first);
             if (!S.isActive(p)) {
-                std::fill_n(&cell_[i], N, None);
+                std::fill_n(&cell_[i], count, None);
                 continue;
             }
-            const float *xs = &S.x[p * N], *ys = &S.y[p * N], *us = &S.lensU[p * N],
-                        *vs = &S.lensV[p * N];
-            for (int k = 0; k < N; ++k) {
+            const float *xs = &S.x[s0], *ys = &S.y[s0], *us = &S.lensU[s0], *vs = &S.lensV[s0];
+            for (int k = 0; k < count; ++k) {
                 const float cx = std::floor(xs[k] - us[k] * scaleX * wmid) - float(x0),
                             cy = std::floor(ys[k] - vs[k] * scaleY * wmid) - float(y0);
                 const bool in = cx >= 0 && cx < float(width) && cy >= 0 && cy < float(height);
@@ -64,7 +63,7 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
         for (int px = px0; px <= px1; ++px) {
             const size_t p = S.pixelIndex(px, py);
             const uint32_t at0 = uint32_t(px - S.rect.x0) | uint32_t(py - S.rect.y0) << 16;
-            for (size_t s = p * N, e = s + size_t(N); s < e; ++s, ++i) {
+            for (size_t s = p * N + size_t(first), e = s + size_t(count); s < e; ++s, ++i) {
                 const uint32_t c = cell_[i];
                 if (c == None) continue;
                 const uint32_t at = cursor_[c]++;

@@ -29,10 +29,10 @@ struct LensBins {
 
     static constexpr size_t Padding = 16;  // lanes a batch may read past a run
 
-    // Bins the samples of S (active pixels) whose lens offsets, at weights in [wlo, whi], can
-    // place them in `bound`.
+    // Bins samples first .. first + count - 1 of each pixel of S (active pixels) whose lens
+    // offsets, at weights in [wlo, whi], can place them in `bound`.
     void build(const SampleSet &S, const Bounds2f &bound, float wlo, float whi, float scaleX,
-               float scaleY);
+               float scaleY, int first, int count);
 
     // visit(first, end) for each run of binned samples whose shifted position can lie in b grown
     // by (dx, dy) (plus the margin); runs are rows of cells.
