@@ -31,25 +31,29 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     const int N = S.perPixel;
     const size_t pixelsX = size_t(std::max(0, px1 - px0 + 1)),
                  candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * count : 0;
-    // Each candidate's cell (or none), counted per cell; then placed cell by cell.
+    // Each candidate's cell (or none), counted per cell; then placed cell by cell. (Locals and
+    // raw pointers throughout: a store through a uint32_t could alias the int members.)
     constexpr uint32_t None = ~0u;
     cell_.resize(candidates);
+    uint32_t *const cellOf = cell_.data(), *const count_ = start.data() + 1;
+    const float fx0 = float(x0), fy0 = float(y0), fw = float(width), fh = float(height), mid = wmid;
+    const uint32_t w = uint32_t(width);
     size_t i = 0;
     for (int py = py0; py <= py1 && candidates; ++py)
         for (int px = px0; px <= px1; ++px, i += size_t(count)) {
             const size_t p = S.pixelIndex(px, py), s0 = p * N + size_t(first);
             if (!S.isActive(p)) {
-                std::fill_n(&cell_[i], count, None);
+                std::fill_n(cellOf + i, count, None);
                 continue;
             }
             const float *xs = &S.x[s0], *ys = &S.y[s0], *us = &S.lensU[s0], *vs = &S.lensV[s0];
             for (int k = 0; k < count; ++k) {
-                const float cx = std::floor(xs[k] - us[k] * scaleX * wmid) - float(x0),
-                            cy = std::floor(ys[k] - vs[k] * scaleY * wmid) - float(y0);
-                const bool in = cx >= 0 && cx < float(width) && cy >= 0 && cy < float(height);
-                const uint32_t c = in ? uint32_t(cy) * uint32_t(width) + uint32_t(cx) : None;
-                cell_[i + size_t(k)] = c;
-                start[in ? c + 1 : cells] += in;
+                const float cx = std::floor(xs[k] - us[k] * scaleX * mid) - fx0,
+                            cy = std::floor(ys[k] - vs[k] * scaleY * mid) - fy0;
+                const bool in = cx >= 0 && cx < fw && cy >= 0 && cy < fh;
+                const uint32_t c = in ? uint32_t(cy) * w + uint32_t(cx) : None;
+                cellOf[i + size_t(k)] = c;
+                if (in) ++count_[c];
             }
         }
     for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
@@ -58,18 +62,22 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     index.resize(n + Padding), pixel.resize(n + Padding);
     x.resize(n + Padding), y.resize(n + Padding), u.resize(n + Padding), v.resize(n + Padding);
     cursor_.assign(start.begin(), start.end() - 1);
+    uint32_t *const cursor = cursor_.data(), *const toIndex = index.data(),
+                    *const toPixel = pixel.data();
+    float *const toX = x.data(), *const toY = y.data(), *const toU = u.data(),
+                 *const toV = v.data();
     i = 0;
     for (int py = py0; py <= py1 && candidates; ++py)
         for (int px = px0; px <= px1; ++px) {
             const size_t p = S.pixelIndex(px, py);
             const uint32_t at0 = uint32_t(px - S.rect.x0) | uint32_t(py - S.rect.y0) << 16;
             for (size_t s = p * N + size_t(first), e = s + size_t(count); s < e; ++s, ++i) {
-                const uint32_t c = cell_[i];
+                const uint32_t c = cellOf[i];
                 if (c == None) continue;
-                const uint32_t at = cursor_[c]++;
-                index[at] = uint32_t(s), pixel[at] = at0;
-                x[at] = S.x[s], y[at] = S.y[s];
-                u[at] = S.lensU[s] * scaleX, v[at] = S.lensV[s] * scaleY;
+                const uint32_t at = cursor[c]++;
+                toIndex[at] = uint32_t(s), toPixel[at] = at0;
+                toX[at] = S.x[s], toY[at] = S.y[s];
+                toU[at] = S.lensU[s] * scaleX, toV[at] = S.lensV[s] * scaleY;
             }
         }
 }
