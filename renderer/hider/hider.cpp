@@ -655,6 +655,7 @@ void Hider::hit(const MicroGrid &g, const int idx[4], Vec2 uv, float z, size_t s
 }
 
 bool Hider::binThroughLens(const MicroGrid &g) {
+    if (!LensBins::fits(samples_)) return false;
     const Vec3 *P = g.positions[0];
     const size_t n = size_t(g.nu + 1) * size_t(g.nv + 1);
     Bounds2f bound;
@@ -697,7 +698,7 @@ bool Hider::binMoving(const MicroGrid &g) {
     const int N = S.perPixel, keys = int(g.keyTimes.size());
     const int micropolygons = g.nu * g.nv;
     // Small grids cost less searched; very many samples per pixel would keep too many bins.
-    if (!S.timeOrdered || micropolygons < 4 || N > 64) return false;
+    if (!S.timeOrdered || micropolygons < 4 || N > 64 || !LensBins::fits(S)) return false;
     const bool cam = !g.cameraPositions.empty();
     const size_t vertices = size_t(g.nu + 1) * size_t(g.nv + 1);
     // Every vertex at the strata's ends, as insertMicropolygon places it; none may pass behind
@@ -777,8 +778,8 @@ bool Hider::binMoving(const MicroGrid &g) {
     Vec2 *ends[2] = {strataPositions_.data(), strataPositions_.data() + vertices},
          *key = strataPositions_.data() + 2 * vertices;
     for (int q = 0; q < slots; ++q) {
-        // The stretch of time stratum q, as insertMicropolygon's intervals take it (its start is
-        // the last one's end).
+        // The stretch of time strata q * per .. (q + 1) * per - 1, as insertMicropolygon's
+        // intervals take it (its start is the last one's end).
         const float ta = S.shutterOpen + dur * (q * per) / N,
                     tb = S.shutterOpen + dur * ((q + 1) * per) / N;
         if (q > 0) std::swap(ends[0], ends[1]);
@@ -868,10 +869,12 @@ void Hider::resolve() {
 }
 
 size_t Hider::bytes() const {
+    size_t strataBytes = heapBytes(strataVertexBounds_) + heapBytes(strataPositions_);
+    for (const LensBins &b : strataBins_) strataBytes += b.bytes();
     return heapBytes(opaqueZ_) + heapBytes(secondZ_) + heapBytes(opaqueValues_) +
            heapBytes(pixelMax_) + heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) +
            heapBytes(firstFragment_) + heapBytes(fragments_) + heapBytes(fragmentValues_) +
-           results_.bytes() + heapBytes(candidates_) + lensBins_.bytes();
+           results_.bytes() + heapBytes(candidates_) + lensBins_.bytes() + strataBytes;
 }
 
 }  // namespace penumbra

@@ -102,8 +102,8 @@ class Hider {
     // Bins the samples for a static grid seen through the lens, when that costs less than
     // searching each micropolygon's circle of confusion: true when it did.
     bool binThroughLens(const MicroGrid &g);
-    // Bins the samples for a moving grid by time stratum (and lens), with each vertex's bound
-    // over each stratum, when that costs less than searching each micropolygon's intervals.
+    // Bins the samples for a moving grid per pair of time strata (and lens), with each vertex's
+    // bound over each pair, when that costs less than searching each micropolygon's intervals.
     template <bool Lens>
     bool binMoving(const MicroGrid &g);
     // A sample hit at bilinear (u, v) and depth z: interpolate the values and store them.
@@ -125,11 +125,11 @@ class Hider {
     std::vector<float> scratch_;
     std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
     LensBins lensBins_;
-    // A moving grid's: per time stratum, its samples binned and each vertex's raster bound.
+    // A moving grid's: per pair of time strata, its samples binned and each vertex's bound.
     std::vector<LensBins> strataBins_;
     std::vector<Bounds2f> strataVertexBounds_;
     std::vector<Vec2> strataPositions_;  // scratch: vertices at the strata's ends
-    int strata_ = 0;  // how many of strataBins_ the grid uses
+    int strata_ = 0;                     // how many of strataBins_ the grid uses
 };
 
 }  // namespace penumbra

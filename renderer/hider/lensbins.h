@@ -28,6 +28,10 @@ struct LensBins {
     float margin = 0;  // raster distance that covers rounding in the shifted positions
 
     static constexpr size_t Padding = 16;  // lanes a batch may read past a run
+    // Whether a set's pixels fit the 16-bit halves of `pixel`.
+    static bool fits(const SampleSet &S) {
+        return S.rect.width() < 65536 && S.rect.height() < 65536;
+    }
 
     // Bins samples first .. first + count - 1 of each pixel of S (active pixels) whose lens
     // offsets, at weights in [wlo, whi], can place them in `bound`.
