@@ -446,7 +446,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         gatherBinned(lensBins_, box, x0, x1, y0, y1);
         testThroughLens();
     } else if constexpr (Moving && Binned) {
-        // Motion, the grid's samples binned per time stratum: each stratum's bound from its
+        // Motion, the grid's samples binned per pair of time strata: each pair's bound from its
         // corners' (through the lens, widened as below).
         const size_t vertices = size_t(g.nu + 1) * size_t(g.nv + 1);
         for (size_t q = 0; q < size_t(strata_); ++q) {

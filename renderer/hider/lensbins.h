@@ -1,5 +1,7 @@
-// A defocused grid's samples, binned once by where they look through the lens, so that each of
-// its micropolygons searches a pixel or two of bins instead of its whole circle of confusion.
+// A grid's samples, binned once by where they look through the lens (a static grid's all of
+// them, a moving grid's a pair of time strata at a time; with no lens, by where they lie), so
+// that each of its micropolygons searches a pixel or two of bins instead of its whole circle of
+// confusion or interval.
 #pragma once
 
 #include <algorithm>
