@@ -13,6 +13,8 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imageio.h>
 
+#include "scratch.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -22,10 +24,10 @@ struct Run {
     std::string err, out;
 };
 
+// One directory for the process (ctest runs each case in its own), removed at exit.
 fs::path scratch() {
-    fs::path d = fs::temp_directory_path() / ("penumbra-cli-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
+    static const penumbra::test::Scratch d("cli");
+    return d.dir;
 }
 
 // `env`: NAME=value words set for the command alone.

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 
+#include "scratch.h"
 #include "shading/envmap.h"
 #include "shading/texture.h"
 
@@ -19,8 +20,8 @@ TEST_CASE("lat-long directions invert OIIO's convention") {
 }
 
 TEST_CASE("MakeCubeFaceEnvironment: every axis direction looks up its own face") {
-    fs::path dir = fs::temp_directory_path() / "penumbra-envmap-test";
-    fs::create_directories(dir);
+    const penumbra::test::Scratch scratch("envmap");
+    const fs::path &dir = scratch.dir;
     const Color colors[6] = {Color(1, 0, 0), Color(0, 1, 1), Color(0, 1, 0),
                              Color(1, 0, 1), Color(0, 0, 1), Color(1, 1, 0)};
     std::string faces[6];

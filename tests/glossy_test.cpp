@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "renderer/util/random.h"
+#include "scratch.h"
 #include "shading/sampling.h"
 #include "shading/surface.h"
 #include "shading/texture.h"
@@ -18,8 +19,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string latlong(const std::string &name, bool halfBright) {
-    fs::path dir = fs::temp_directory_path() / "penumbra-glossy-test";
-    fs::create_directories(dir);
+    static const penumbra::test::Scratch scratch("glossy");  // its maps outlive the call
+    const fs::path &dir = scratch.dir;
     OIIO::ImageBuf img(OIIO::ImageSpec(128, 64, 3, OIIO::TypeDesc::FLOAT));
     float grey[3] = {0.7f, 0.7f, 0.7f}, black[3] = {0, 0, 0};
     OIIO::ImageBufAlgo::fill(img, grey);

@@ -17,6 +17,7 @@
 #include "renderer/film/film.h"
 #include "renderer/render/renderer.h"
 #include "renderer/ri/ricontext.h"
+#include "scratch.h"
 
 namespace penumbra::test {
 
@@ -78,21 +79,6 @@ inline std::vector<double> filmProfile(const Film &film, int channel, int axis) 
             out[axis == 0 ? x : y] += film.pixel(x, y)[channel] / (axis == 0 ? h : w);
     return out;
 }
-
-// A scratch directory for files a test makes (textures, maps), removed afterwards.
-struct Scratch {
-    std::filesystem::path dir;
-    explicit Scratch(const std::string &name)
-        : dir(std::filesystem::temp_directory_path() /
-              ("penumbra-test-" + name + "-" + std::to_string(::getpid()))) {
-        std::filesystem::create_directories(dir);
-    }
-    ~Scratch() {
-        std::error_code ec;
-        std::filesystem::remove_all(dir, ec);
-    }
-    std::string path(const std::string &name) const { return (dir / name).string(); }
-};
 
 // An image of one grey value, for uniform environments.
 inline void writeConstantImage(const std::string &path, int w, int h, float value) {

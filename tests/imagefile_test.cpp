@@ -14,16 +14,17 @@
 #include "renderer/image/imagefile.h"
 #include "renderer/image/pngfile.h"
 #include "renderer/image/tifffile.h"
+#include "scratch.h"
 
 using namespace penumbra;
 namespace fs = std::filesystem;
 
 namespace {
 
+// One directory for the process (ctest runs each case in its own), removed at exit.
 fs::path scratch() {
-    fs::path d = fs::temp_directory_path() / ("penumbra-imagefile-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
+    static const penumbra::test::Scratch d("imagefile");
+    return d.dir;
 }
 
 // A w x h image of `names` channels, each value a different multiple of 1/255 (so that 8-bit

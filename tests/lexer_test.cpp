@@ -2,6 +2,7 @@
 
 #include "renderer/rib/lexer.h"
 #include "renderer/rib/parser.h"
+#include "scratch.h"
 
 #include <unistd.h>
 #include <zlib.h>
@@ -243,9 +244,8 @@ bool sameRequests(const Parsed &a, const Parsed &b) {
 
 TEST_CASE("a pipelined parse hands on the same requests, errors and lines, plain or gzip") {
     namespace fs = std::filesystem;
-    const fs::path dir =
-        fs::temp_directory_path() / ("penumbra-pipeline-test-" + std::to_string(getpid()));
-    fs::create_directories(dir);
+    const penumbra::test::Scratch scratch("pipeline");
+    const fs::path &dir = scratch.dir;
     std::mt19937 random(3);
     std::string text = "Format 64 48 1\nWorldBegin\n";
     for (int i = 0; i < 4000; ++i) {
@@ -282,5 +282,4 @@ TEST_CASE("a pipelined parse hands on the same requests, errors and lines, plain
     // A handler that stops the parse stops the lexing thread too (or this test would hang).
     for (bool pipelined : {false, true})
         CHECK_THROWS_AS(parseWith(zipped, pipelined, 1000), std::runtime_error);
-    fs::remove_all(dir);
 }

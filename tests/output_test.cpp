@@ -15,6 +15,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+fs::path outputDir() {
+    static const test::Scratch d("output");
+    return d.dir;
+}
+
 void renderTo(const std::string &rib, HiderKind hider = HiderKind::Hidden) {
     Diagnostics quiet;
     auto scenes = test::parseScenes(rib, &quiet);
@@ -30,8 +35,7 @@ TEST_CASE(
     "EXR displays carry R G B A Z and output variables named after themselves, in both hiders") {
     for (HiderKind hider : test::bothHiders) {
         INFO(test::hiderName(hider));
-        fs::path dir = fs::temp_directory_path() / "penumbra-output-test";
-        fs::create_directories(dir);
+        fs::path dir = outputDir();
         std::string exr = (dir / "a.exr").string(), aov = (dir / "n.exr").string(),
                     png = (dir / "s.png").string(), z = (dir / "z.tif").string();
         renderTo(test::orthoHeader(16, 16, 2) + "Display \"" + exr + "\" \"openexr\" \"rgbaz\"\n" +
@@ -74,12 +78,6 @@ TEST_CASE(
 }
 
 namespace {
-
-fs::path outputDir() {
-    fs::path dir = fs::temp_directory_path() / "penumbra-output-test";
-    fs::create_directories(dir);
-    return dir;
-}
 
 const std::string square =
     "WorldBegin\nSurface \"constant\"\nColor [0.5 0.25 1]\n"

@@ -15,10 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// One directory for the process (ctest runs each case in its own), removed at exit.
 fs::path scratch() {
-    fs::path d = fs::temp_directory_path() / ("penumbra-procedurals-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
+    static const penumbra::test::Scratch d("procedurals");
+    return d.dir;
 }
 
 std::string write(const std::string &name, const std::string &text, bool executable = false) {

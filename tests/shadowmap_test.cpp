@@ -90,8 +90,8 @@ TEST_CASE("percentage-closer filtering matches a brute-force integral over the f
 }
 
 TEST_CASE("a flat floor does not shadow itself at the default bias") {
-    fs::path dir = fs::temp_directory_path() / ("penumbra-shadow-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const test::Scratch scratch("shadow");
+    const fs::path &dir = scratch.dir;
     std::string err;
     const std::string spot = "\"from\" [0 4 -3] \"to\" [0 0 0] \"intensity\" 30 \"coneangle\" 0.9";
     REQUIRE(run(dir.string(), withLight("LightSource \"spotlight\" 1 " + spot), &err) == 0);
@@ -128,8 +128,8 @@ TEST_CASE("a flat floor does not shadow itself at the default bias") {
 }
 
 TEST_CASE("a shadowed light declared before WorldBegin finds its map like one inside the world") {
-    fs::path dir = fs::temp_directory_path() / ("penumbra-shadow-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    const test::Scratch scratch("shadow");
+    const fs::path &dir = scratch.dir;
     std::string err;
     // The light's depth pass, with a square above the floor to cast a shadow.
     std::string pass = floorScene.substr(0, floorScene.find("FrameBegin 2"));
