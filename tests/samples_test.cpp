@@ -1,6 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
+#include <utility>
+#include <vector>
 
 #include "renderer/sampling/samples.h"
 #include "renderer/sampling/sobol.h"
@@ -211,4 +215,37 @@ TEST_CASE("a frame without motion or lens draws no times or lens positions, and 
             }
         CHECK(differ == 0);
     }
+}
+
+TEST_CASE("the concentric map keeps its angles and radii to a few ulps, and the unit disk") {
+    // Against Shirley and Chiu's map with libm's sine and cosine, in double precision.
+    auto reference = [](double u, double v) {
+        const double a = 2 * u - 1, b = 2 * v - 1, pi = 3.14159265358979323846;
+        if (a == 0 && b == 0) return std::pair(0.0, 0.0);
+        const bool nearX = std::abs(a) > std::abs(b);
+        const double r = nearX ? a : b, phi = nearX ? pi / 4 * (b / a) : pi / 2 - pi / 4 * (a / b);
+        return std::pair(r * std::cos(phi), r * std::sin(phi));
+    };
+    double worst = 0;
+    for (int j = 0; j <= 256; ++j)
+        for (int i = 0; i <= 256; ++i) {
+            const float u = float(i) / 256, v = float(j) / 256;
+            const Vec2 d = concentricDisk(u, v);
+            const auto [x, y] = reference(u, v);
+            worst = std::max({worst, std::abs(d.x - x), std::abs(d.y - y)});
+            CHECK(double(d.x) * d.x + double(d.y) * d.y <= 1 + 1e-6);
+        }
+    INFO("largest difference " << worst);
+    CHECK(worst < 3e-7);
+    // Lanes at once, in place, any count: the same values, to the bit.
+    std::vector<float> u, v;
+    for (int i = 0; i < 11; ++i) u.push_back(float(i * 7 % 11) / 10), v.push_back(float(i) / 10);
+    std::vector<float> x = u, y = v;
+    concentricDisks(x.data(), y.data(), x.data(), y.data(), x.size());
+    for (size_t i = 0; i < u.size(); ++i) CHECK(Vec2(x[i], y[i]) == concentricDisk(u[i], v[i]));
+    // The centre and the axes' ends land exactly.
+    CHECK(concentricDisk(0.5f, 0.5f) == Vec2(0, 0));
+    CHECK(concentricDisk(1, 0.5f) == Vec2(1, 0));
+    CHECK(concentricDisk(0.5f, 0) == Vec2(0, -1));
+    CHECK(concentricDisk(0, 0.5f) == Vec2(-1, 0));
 }

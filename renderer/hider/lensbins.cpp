@@ -1,5 +1,7 @@
 #include "renderer/hider/lensbins.h"
 
+#include "renderer/hider/coverage_simd.h"
+
 namespace penumbra {
 
 void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float whi, float scaleX,
@@ -38,6 +40,8 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     uint32_t *const cellOf = cell_.data(), *const count_ = start.data() + 1;
     const float fx0 = float(x0), fy0 = float(y0), fw = float(width), fh = float(height), mid = wmid;
     const uint32_t w = uint32_t(width);
+    // Whole batches of a pixel's samples, and cell indices that floats hold exactly.
+    const bool lanes = count % int(SampleLanes) == 0 && cells < (size_t(1) << 24);
     size_t i = 0;
     for (int py = py0; py <= py1 && candidates; ++py)
         for (int px = px0; px <= px1; ++px, i += size_t(count)) {
@@ -47,6 +51,27 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
                 continue;
             }
             const float *xs = &S.x[s0], *ys = &S.y[s0], *us = &S.lensU[s0], *vs = &S.lensV[s0];
+            if (lanes) {
+                // The scalar loop's operations, lanes at once; the cell index is exact in float.
+                for (int k = 0; k < count; k += int(SampleLanes)) {
+                    const FloatBatch cx = xsimd::floor(FloatBatch::load_unaligned(xs + k) -
+                                                       FloatBatch::load_unaligned(us + k) *
+                                                           FloatBatch(scaleX) * FloatBatch(mid)) -
+                                          FloatBatch(fx0),
+                                     cy = xsimd::floor(FloatBatch::load_unaligned(ys + k) -
+                                                       FloatBatch::load_unaligned(vs + k) *
+                                                           FloatBatch(scaleY) * FloatBatch(mid)) -
+                                          FloatBatch(fy0);
+                    const auto in = (cx >= FloatBatch(0.0f)) & (cx < FloatBatch(fw)) &
+                                    (cy >= FloatBatch(0.0f)) & (cy < FloatBatch(fh));
+                    // (-1 converts to None.)
+                    xsimd::to_int(xsimd::select(in, cy * FloatBatch(fw) + cx, FloatBatch(-1.0f)))
+                        .store_unaligned(reinterpret_cast<int32_t *>(cellOf + i + size_t(k)));
+                }
+                for (int k = 0; k < count; ++k)
+                    if (const uint32_t c = cellOf[i + size_t(k)]; c != None) ++count_[c];
+                continue;
+            }
             for (int k = 0; k < count; ++k) {
                 const float cx = std::floor(xs[k] - us[k] * scaleX * mid) - fx0,
                             cy = std::floor(ys[k] - vs[k] * scaleY * mid) - fy0;

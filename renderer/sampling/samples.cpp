@@ -1,29 +1,75 @@
 #include "renderer/sampling/samples.h"
 
+#include <algorithm>
 #include <numeric>
+
+#include <xsimd/xsimd.hpp>
 
 #include "renderer/sampling/sobol.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
 
+using LensBatch = xsimd::batch<float>;
+
 bool sobolSupports(int nx, int ny) {
     auto pow2 = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
     return pow2(nx) && pow2(ny) && nx * ny <= 4096;
 }
 
-Vec2 concentricDisk(float u, float v) {
-    float a = 2 * u - 1, b = 2 * v - 1;
-    if (a == 0 && b == 0) return Vec2(0, 0);
-    float r, phi;
-    if (std::abs(a) > std::abs(b)) {
-        r = a;
-        phi = (Pi / 4) * (b / a);
-    } else {
-        r = b;
-        phi = (Pi / 2) - (Pi / 4) * (a / b);
+namespace {
+
+// sin t and cos t for |t| <= pi/4 by their Taylor polynomials (the terms left out are below
+// 2e-9): a few ulps from libm's, branch-free, and a fraction of sincosf's time. T is a float or
+// a batch of them (the same operations, so the same values).
+template <typename T>
+__attribute__((always_inline)) inline void sinCosQuarter(const T &t, T *s, T *c) {
+    const T t2 = t * t;
+    *s =
+        t * (1 + t2 * (-1.0f / 6 + t2 * (1.0f / 120 + t2 * (-1.0f / 5040 + t2 * (1.0f / 362880)))));
+    *c = 1 + t2 * (-0.5f + t2 * (1.0f / 24 + t2 * (-1.0f / 720 +
+                                                   t2 * (1.0f / 40320 + t2 * (-1.0f / 3628800)))));
+}
+
+// concentricDisk for a batch of points: the angle is pi/4 q from the nearer axis (q in
+// [-1, 1]), and the centre maps to itself.
+__attribute__((always_inline)) inline void diskPoints(const LensBatch &u, const LensBatch &v,
+                                                      LensBatch *x, LensBatch *y) {
+    const LensBatch a = 2.0f * u - 1.0f, b = 2.0f * v - 1.0f;
+    const auto nearX = xsimd::abs(a) > xsimd::abs(b);
+    const LensBatch r = xsimd::select(nearX, a, b),
+                    q = xsimd::select(r == LensBatch(0.0f), LensBatch(0.0f),
+                                      xsimd::select(nearX, b, a) / r);
+    LensBatch s, c;
+    sinCosQuarter(LensBatch(Pi / 4) * q, &s, &c);
+    // Near the y axis the angle is pi/2 - pi/4 q: its cosine is sin(pi/4 q), its sine cos.
+    *x = r * xsimd::select(nearX, c, s), *y = r * xsimd::select(nearX, s, c);
+}
+
+}  // namespace
+
+void concentricDisks(const float *u, const float *v, float *x, float *y, size_t n) {
+    constexpr size_t L = LensBatch::size;
+    size_t i = 0;
+    for (; i + L <= n; i += L) {
+        LensBatch bx, by;
+        diskPoints(LensBatch::load_unaligned(u + i), LensBatch::load_unaligned(v + i), &bx, &by);
+        bx.store_unaligned(x + i), by.store_unaligned(y + i);
     }
-    return Vec2(r * std::cos(phi), r * std::sin(phi));
+    if (i == n) return;
+    // The last points through a padded batch.
+    alignas(xsimd::default_arch::alignment()) float pu[L] = {}, pv[L] = {}, px[L], py[L];
+    std::copy(u + i, u + n, pu), std::copy(v + i, v + n, pv);
+    LensBatch bx, by;
+    diskPoints(LensBatch::load_aligned(pu), LensBatch::load_aligned(pv), &bx, &by);
+    bx.store_aligned(px), by.store_aligned(py);
+    std::copy(px, px + (n - i), x + i), std::copy(py, py + (n - i), y + i);
+}
+
+Vec2 concentricDisk(float u, float v) {
+    float x, y;
+    concentricDisks(&u, &v, &x, &y, 1);
+    return Vec2(x, y);
 }
 
 namespace {
@@ -85,6 +131,7 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     while ((1 << bits) < N) ++bits;
     // Per sample, in generation order: unit-square values and the strata they fall in.
     std::vector<Vec2> image(N), lens(N);
+    std::vector<float> lensU(N), lensV(N);  // the lens positions on the disk
     std::vector<float> times(N);
     std::vector<int> imageCell(N);
     // Square powers of two take dyadic strata (see dyadicStrata); others shuffle independently.
@@ -180,6 +227,10 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                                                   3, 11, 1, 9,  15, 7, 13, 5};
                 times[0] = (bayer[(py & 3) * 4 + (px & 3)] + jitter()) / 16;
             }
+            if (s.lens) {
+                for (int i = 0; i < N; ++i) lensU[i] = lens[i].x, lensV[i] = lens[i].y;
+                concentricDisks(lensU.data(), lensV.data(), lensU.data(), lensV.data(), size_t(N));
+            }
             size_t base = out.pixelIndex(px, py) * N;
             for (int i = 0; i < N; ++i) {
                 // Stored at the index of its time stratum when times matter, else of its image
@@ -190,9 +241,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                 out.y[k] = py + image[i].y;
                 out.time[k] = s.motion ? s.shutterOpen + duration * times[i] : s.shutterOpen;
                 if (s.lens) {
-                    Vec2 d = concentricDisk(lens[i].x, lens[i].y);
-                    out.lensU[k] = d.x;
-                    out.lensV[k] = d.y;
+                    out.lensU[k] = lensU[i];
+                    out.lensV[k] = lensV[i];
                     out.lensStratum[k] = uint16_t(lensStratum[i]);
                 } else {
                     out.lensU[k] = out.lensV[k] = 0;

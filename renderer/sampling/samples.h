@@ -90,5 +90,8 @@ bool sobolSupports(int nx, int ny);
 
 // Shirley and Chiu's concentric map of the unit square to the unit disk (area-preserving).
 Vec2 concentricDisk(float u, float v);
+// The map of n points (u, v) to (x, y), lanes at once; the values are concentricDisk's, and x, y
+// may be u, v.
+void concentricDisks(const float *u, const float *v, float *x, float *y, size_t n);
 
 }  // namespace penumbra
