@@ -129,4 +129,22 @@ inline unsigned laneMask(const FloatBatch::batch_bool_type &b) {
     return m;
 }
 
+// Integer lanes, as many as SampleLanes (indices and packed pixels held with the samples).
+using IntBatch = xsimd::batch<int32_t>;
+static_assert(IntBatch::size == SampleLanes);
+
+inline unsigned laneMask(const IntBatch::batch_bool_type &b) {
+#if XSIMD_WITH_AVX
+    if constexpr (SampleLanes == 8) return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(b)));
+#endif
+#if XSIMD_WITH_SSE2
+    if constexpr (SampleLanes == 4) return unsigned(_mm_movemask_ps(_mm_castsi128_ps(b)));
+#endif
+    alignas(xsimd::default_arch::alignment()) int32_t v[SampleLanes];
+    xsimd::select(b, IntBatch(1), IntBatch(0)).store_aligned(v);
+    unsigned m = 0;
+    for (size_t l = 0; l < SampleLanes; ++l) m |= unsigned(v[l] != 0) << l;
+    return m;
+}
+
 }  // namespace penumbra

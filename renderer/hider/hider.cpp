@@ -224,10 +224,22 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     };
     // A sample that cannot be skipped goes on the list for the batched test (static
     // micropolygons: the corners are the same for every sample, or shift with its lens position).
-    std::vector<uint32_t> &todo = candidates_;
+    auto &todo = candidates_;
     todo.clear();
     auto gather = [&](size_t s) {
         if (!(earlyZ && zmin >= opaqueZ_[s])) todo.push_back(uint32_t(s));
+    };
+    // Appends sampleOf(l) for the lanes l set in `lanes`, without a branch per lane (the lanes
+    // kept are hard to predict): every lane is written, the kept ones are counted.
+    auto append = [&](unsigned lanes, auto &&sampleOf) __attribute__((always_inline)) {
+        const size_t n = todo.size();
+        todo.resize(n + SampleLanes);
+        uint32_t *out = todo.data() + n;
+        for (size_t l = 0; l < SampleLanes; ++l) {
+            *out = sampleOf(l);
+            out += (lanes >> l) & 1;
+        }
+        todo.resize(size_t(out - todo.data()));
     };
     // At most one gathered sample (common in shadow maps' tiny micropolygons) costs less through
     // the scalar test: true when it took them.
@@ -364,8 +376,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
         auto take = [&](size_t s, size_t n) __attribute__((always_inline)) {
             auto k = keep(s);
             if (earlyZ) k = k & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[s]));
-            for (unsigned lanes = laneMask(k) & ((1u << n) - 1); lanes; lanes &= lanes - 1)
-                todo.push_back(uint32_t(s + unsigned(std::countr_zero(lanes))));
+            if (const unsigned lanes = laneMask(k) & ((1u << n) - 1))
+                append(lanes, [s](size_t l) { return uint32_t(s + l); });
         };
         const size_t end = first + count;
         size_t s = first;
@@ -423,8 +435,9 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 return (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
             }
         };
-        const uint32_t cx0 = uint32_t(px0 - S.rect.x0), cx1 = uint32_t(px1 - S.rect.x0),
-                       cy0 = uint32_t(py0 - S.rect.y0), cy1 = uint32_t(py1 - S.rect.y0);
+        // The pixel range, as the bins hold pixels (16-bit halves, from the set's corner).
+        const IntBatch cx0(px0 - S.rect.x0), cx1(px1 - S.rect.x0), cy0(py0 - S.rect.y0),
+            cy1(py1 - S.rect.y0);
         const float dw = std::max(std::abs(wlo - B.wmid), std::abs(whi - B.wmid));
         B.forRuns(
             b, Lens ? std::abs(settings_.lensScaleX) * dw : 0.0f,
@@ -432,12 +445,18 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             [&](uint32_t first, uint32_t end) __attribute__((always_inline)) {
                 for (uint32_t i = first; i < end; i += uint32_t(SampleLanes)) {
                     const uint32_t n = std::min(uint32_t(SampleLanes), end - i);
-                    for (unsigned lanes = laneMask(keep(i)) & ((1u << n) - 1); lanes;
-                         lanes &= lanes - 1) {
-                        const uint32_t at = i + unsigned(std::countr_zero(lanes));
-                        const uint32_t px = B.pixel[at] & 0xffff, py = B.pixel[at] >> 16;
-                        if (px >= cx0 && px <= cx1 && py >= cy0 && py <= cy1) gather(B.index[at]);
-                    }
+                    const IntBatch p =
+                        IntBatch::load_unaligned(reinterpret_cast<const int32_t *>(&B.pixel[i]));
+                    const IntBatch px = p & IntBatch(0xffff), py = p >> 16;
+                    const auto inPixels = (px >= cx0) & (px <= cx1) & (py >= cy0) & (py <= cy1);
+                    unsigned lanes = laneMask(keep(i)) & laneMask(inPixels) & ((1u << n) - 1);
+                    if (!lanes) continue;
+                    // gather()'s depth test, lane by lane (the padding's indices are valid).
+                    const uint32_t *const index = &B.index[i];
+                    if (earlyZ)
+                        for (size_t l = 0; l < SampleLanes; ++l)
+                            lanes &= ~(unsigned(zmin >= opaqueZ_[index[l]]) << l);
+                    if (lanes) append(lanes, [index](size_t l) { return index[l]; });
                 }
             });
     };

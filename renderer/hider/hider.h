@@ -9,6 +9,7 @@
 #include "renderer/hider/lensbins.h"
 #include "renderer/sampling/samples.h"
 #include "renderer/util/math.h"
+#include "renderer/util/noinit.h"
 
 namespace penumbra {
 
@@ -123,7 +124,8 @@ class Hider {
     SampleResults results_;
     HiderCounters counters_;
     std::vector<float> scratch_;
-    std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
+    // A micropolygon's samples for the batched test (appended a batch of lanes at a time).
+    std::vector<uint32_t, NoInitAllocator<uint32_t>> candidates_;
     LensBins lensBins_;
     // A moving grid's: per pair of time strata, its samples binned and each vertex's bound.
     std::vector<LensBins> strataBins_;

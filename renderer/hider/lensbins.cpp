@@ -83,8 +83,10 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
         }
     for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
     const size_t n = cells ? start[cells] : 0;
-    // (Resized, not refilled: the padding is read, never used.)
+    // (Resized, not refilled: the padding is read, never used; its indices name sample 0, so
+    // that reading what they name stays inside the set.)
     index.resize(n + Padding), pixel.resize(n + Padding);
+    std::fill_n(index.begin() + std::ptrdiff_t(n), Padding, 0u);
     x.resize(n + Padding), y.resize(n + Padding), u.resize(n + Padding), v.resize(n + Padding);
     cursor_.assign(start.begin(), start.end() - 1);
     uint32_t *const cursor = cursor_.data(), *const toIndex = index.data(),
