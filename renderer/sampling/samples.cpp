@@ -205,7 +205,10 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                 for (int i = 0; i < N; ++i) {
                     int sx = i % s.nx, sy = i / s.nx;
                     imageCell[i] = i;
-                    image[i] = Vec2((sx + jitter()) / s.nx, (sy + jitter()) / s.ny);
+                    // (y's draw first: the order GCC gave the constructor's arguments, which have
+                    // none of their own, so the images stay what they were.)
+                    const float jy = jitter(), jx = jitter();
+                    image[i] = Vec2((sx + jx) / s.nx, (sy + jy) / s.ny);
                     if (still) {
                         rng.skip(stillSample);
                         continue;
@@ -216,7 +219,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                         rng.skip(skipped);
                     if (s.lens) {
                         int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
-                        lens[i] = Vec2((lx + jitter()) / s.nx, (ly + jitter()) / s.ny);
+                        const float jy = jitter(), jx = jitter();
+                        lens[i] = Vec2((lx + jx) / s.nx, (ly + jy) / s.ny);
                     } else {
                         rng.skip(2 * skipped);
                     }
