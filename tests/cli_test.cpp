@@ -181,6 +181,12 @@ TEST_CASE("bad usage exits 2") {
     CHECK(run("").status == 2);
     CHECK(run("--threads zero in.rib", good).status == 2);
     CHECK(run("--frobnicate in.rib", good).status == 2);
+    // An option where a file belongs: refused, and no file of that name is written.
+    Run slip = run("--stats -o out.tif in.rib", good);
+    CHECK(slip.status == 2);
+    CHECK(slip.err.find("--stats needs a file, not the option '-o'") != std::string::npos);
+    CHECK(!fs::exists(scratch() / "-o"));
+    CHECK(run("-o --quiet in.rib", good).status == 2);
     CHECK(run("--help").status == 0);
 }
 

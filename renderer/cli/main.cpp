@@ -225,6 +225,17 @@ int main(int argc, char **argv) {
             }
             return argv[++i];
         };
+        // A file option followed by an option is a slip (`--stats -o out.exr`), not a file
+        // named "-o" (write ./-o for that); "-" alone is standard output.
+        auto fileValue = [&](const char *what) -> const char * {
+            const char *v = value(what);
+            if (v[0] == '-' && v[1] != '\0') {
+                std::fprintf(stderr, "penumbra: %s needs a file, not the option '%s'\n%s", what, v,
+                             usage);
+                std::exit(2);
+            }
+            return v;
+        };
         long long n;
         if (a == "--help" || a == "-h") {
             std::fputs(usage, stdout);
@@ -233,7 +244,7 @@ int main(int argc, char **argv) {
             std::printf("penumbra %s (git %s)\n", PENUMBRA_VERSION, PENUMBRA_GIT_COMMIT);
             return 0;
         } else if (a == "-o") {
-            settings.outputOverride = value("-o");
+            settings.outputOverride = fileValue("-o");
         } else if (a == "--threads") {
             if (!parseInt(value("--threads"), &n) || n < 1 || n > 1024) {
                 std::fprintf(stderr, "penumbra: --threads takes a number from 1 to 1024\n");
@@ -257,7 +268,7 @@ int main(int argc, char **argv) {
                 return 2;
             }
         } else if (a == "--stats") {
-            request.statsFile = value("--stats");
+            request.statsFile = fileValue("--stats");
         } else if (a == "--frames") {
             const char *list = value("--frames");
             try {
