@@ -224,7 +224,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     };
     // A sample that cannot be skipped goes on the list for the batched test (static
     // micropolygons: the corners are the same for every sample, or shift with its lens position).
-    auto &todo = candidates_;
+    std::vector<uint32_t> &todo = candidates_;
     todo.clear();
     auto gather = [&](size_t s) {
         if (!(earlyZ && zmin >= opaqueZ_[s])) todo.push_back(uint32_t(s));
@@ -481,7 +481,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             if (ax0 <= ax1 && ay0 <= ay1) gatherBinned(strataBins_[q], b, ax0, ax1, ay0, ay1);
         }
         testMoving();
-    } else if (Lens && !Moving) {
+    } else if constexpr (Lens && !Moving) {
         // Defocus: each sample of the pixels the widened bound touches against the bound shifted
         // by its own lens position (tighter than one bound per lens stratum).
         const auto keep = shiftedLanes(box);
@@ -491,7 +491,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                             [&](size_t t) { return inside(shiftedBound(box, t), t); });
             });
         testThroughLens();
-    } else if (Moving) {
+    } else if constexpr (Moving) {
         // Motion: cut the shutter into intervals with their own, tighter bounds. Samples are
         // time-sorted in each pixel, so an interval is a run of sample indices.
         float extent = std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);

@@ -9,7 +9,6 @@
 #include "renderer/hider/lensbins.h"
 #include "renderer/sampling/samples.h"
 #include "renderer/util/math.h"
-#include "renderer/util/noinit.h"
 
 namespace penumbra {
 
@@ -124,8 +123,7 @@ class Hider {
     SampleResults results_;
     HiderCounters counters_;
     std::vector<float> scratch_;
-    // A micropolygon's samples for the batched test (appended a batch of lanes at a time).
-    std::vector<uint32_t, NoInitAllocator<uint32_t>> candidates_;
+    std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
     LensBins lensBins_;
     // A moving grid's: per pair of time strata, its samples binned and each vertex's bound.
     std::vector<LensBins> strataBins_;

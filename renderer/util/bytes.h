@@ -6,8 +6,8 @@
 
 namespace penumbra {
 
-template <typename T, typename A>
-size_t heapBytes(const std::vector<T, A> &v) {
+template <typename T>
+size_t heapBytes(const std::vector<T> &v) {
     return v.capacity() * sizeof(T);
 }
 template <typename T>
