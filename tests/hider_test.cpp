@@ -228,6 +228,17 @@ TEST_CASE("every sample that sees a moving or defocused micropolygon finds it") 
     CHECK(hits > 2000);  // the quads were seen: the comparison is not vacuous
 }
 
+TEST_CASE("samples are binned only in sets whose pixels the bins can pack") {
+    // Columns in the low 16 bits, rows in the high ones, compared as signed lanes.
+    SampleSet S;
+    S.rect = PixelRect{0, 0, 65535, 32767};
+    CHECK(LensBins::fits(S));
+    S.rect = PixelRect{100, -40000, 200, -7232};
+    CHECK(!LensBins::fits(S));  // 32768 rows
+    S.rect = PixelRect{0, 0, 65536, 32};
+    CHECK(!LensBins::fits(S));
+}
+
 TEST_CASE("a defocused grid's binned samples see what its micropolygons one at a time see") {
     // A grid large enough, and defocused enough, that its samples are binned through the lens;
     // the same micropolygons inserted one by one search their circles of confusion instead.

@@ -30,9 +30,10 @@ struct LensBins {
     float margin = 0;  // raster distance that covers rounding in the shifted positions
 
     static constexpr size_t Padding = 16;  // lanes a batch may read past a run
-    // Whether a set's pixels fit the 16-bit halves of `pixel`.
+    // Whether a set's pixels fit the 16-bit halves of `pixel` (rows below 32768: the search
+    // compares the packed pixels as signed 32-bit lanes).
     static bool fits(const SampleSet &S) {
-        return S.rect.width() < 65536 && S.rect.height() < 65536;
+        return S.rect.width() < 65536 && S.rect.height() < 32768;
     }
 
     // Bins samples first .. first + count - 1 of each pixel of S (active pixels) whose lens
