@@ -144,6 +144,27 @@ TEST_CASE("native OpenEXR: the same bytes whatever threads compress it, and its 
     CHECK(bytes[2] == bytes[0]);
 }
 
+TEST_CASE("native OpenEXR: zip takes a zlib level after a colon, level 1 when none is named") {
+    // Smooth floats with noise in their low bits, as a render's are: the level changes the size.
+    Image image = testImage(64, 64, {"R", "G", "B", "A"}, PixelType::Float);
+    for (size_t i = 0; i < image.pixels.size(); ++i)
+        image.pixels[i] = std::sin(float(i) * 0.01f) + float((i * 2654435761u) % 1000) * 1e-6f;
+    auto written = [&](const std::string &compression) {
+        image.attributes.text["compression"] = compression;
+        std::string path = (scratch() / ("level-" + compression + ".exr")).string();
+        REQUIRE(writeImageFile(path, "openexr", image) == "");
+        CHECK(oiioRead(path).pixels == image.pixels);
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    const std::string plain = written("zip"), fast = written("zip:1"), small = written("zip:9");
+    CHECK(plain == fast);
+    CHECK(small.size() < fast.size());
+    written("zips:9");  // one row per chunk: too short here for the level to show
+    // A level out of range is the default's, as OIIO ignores it.
+    CHECK(written("zip:0") == plain);
+}
+
 TEST_CASE("native PNG matches OIIO's PNG writer to the bit, alpha divided out, text kept") {
     for (int channels : {1, 2, 3, 4})
         for (PixelType type : {PixelType::UInt8, PixelType::UInt16}) {

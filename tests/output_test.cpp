@@ -98,7 +98,13 @@ TEST_CASE("EXR displays take half or float and a compression, checked at the Dis
     std::vector<float> px(16 * 16 * 4);
     in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px.data());
     CHECK(px[1] == 0.25f);  // exact in half
-    for (const char *bad : {"\"string type\" [\"double\"]", "\"string compression\" [\"lzma\"]"}) {
+    CHECK_NOTHROW(test::parseScenes(
+        "\nDisplay \"x.exr\" \"openexr\" \"rgba\" \"string compression\" [\"zips:9\"]\n"
+        "WorldBegin\nWorldEnd\n"));
+    for (const char *bad :
+         {"\"string type\" [\"double\"]", "\"string compression\" [\"lzma\"]",
+          "\"string compression\" [\"zip:0\"]", "\"string compression\" [\"zip:12\"]",
+          "\"string compression\" [\"zip:\"]", "\"string compression\" [\"piz:4\"]"}) {
         INFO(bad);
         CHECK_THROWS_AS(test::parseScenes("\nDisplay \"x.exr\" \"openexr\" \"rgba\" " +
                                           std::string(bad) + "\nWorldBegin\nWorldEnd\n"),

@@ -16,6 +16,7 @@
 #include <Imath/half.h>
 #include <tbb/global_control.h>
 
+#include <cstdlib>
 #include <exception>
 
 namespace penumbra {
@@ -39,18 +40,34 @@ std::string oiioName(const std::string &name) {
     return name;
 }
 
-Imf::Compression compressionOf(std::string name) {
-    name = name.substr(0, name.find(':'));  // "zip:4": OIIO's level suffix
-    if (name == "none") return Imf::NO_COMPRESSION;
-    if (name == "rle") return Imf::RLE_COMPRESSION;
-    if (name == "zips") return Imf::ZIPS_COMPRESSION;
-    if (name == "piz") return Imf::PIZ_COMPRESSION;
-    if (name == "pxr24") return Imf::PXR24_COMPRESSION;
-    if (name == "b44") return Imf::B44_COMPRESSION;
-    if (name == "b44a") return Imf::B44A_COMPRESSION;
-    if (name == "dwaa") return Imf::DWAA_COMPRESSION;
-    if (name == "dwab") return Imf::DWAB_COMPRESSION;
-    return Imf::ZIP_COMPRESSION;  // OIIO's default, and what an unknown name falls back to
+// A zlib level the writer picks when the name gives none: level 1 writes a float frame in about
+// two thirds of the time of OpenEXR's 4, for files 3% larger (the bike, the static spheres).
+constexpr int DefaultZipLevel = 1;
+
+struct ExrCompression {
+    Imf::Compression method = Imf::ZIP_COMPRESSION;  // OIIO's default, and an unknown name's
+    int zipLevel = DefaultZipLevel;
+};
+
+// OIIO's names: "zip:4" is zip at zlib level 4 (zip and zips take a level).
+ExrCompression compressionOf(const std::string &text) {
+    ExrCompression c;
+    const size_t colon = text.find(':');
+    const std::string name = text.substr(0, colon);
+    if (name == "none") c.method = Imf::NO_COMPRESSION;
+    if (name == "rle") c.method = Imf::RLE_COMPRESSION;
+    if (name == "zips") c.method = Imf::ZIPS_COMPRESSION;
+    if (name == "piz") c.method = Imf::PIZ_COMPRESSION;
+    if (name == "pxr24") c.method = Imf::PXR24_COMPRESSION;
+    if (name == "b44") c.method = Imf::B44_COMPRESSION;
+    if (name == "b44a") c.method = Imf::B44A_COMPRESSION;
+    if (name == "dwaa") c.method = Imf::DWAA_COMPRESSION;
+    if (name == "dwab") c.method = Imf::DWAB_COMPRESSION;
+    if (colon != std::string::npos) {
+        const int level = std::atoi(text.c_str() + colon + 1);
+        if (level >= 1 && level <= 9) c.zipLevel = level;
+    }
+    return c;
 }
 
 Imath::M44f matrixOf(const std::vector<float> &v) {
@@ -70,8 +87,9 @@ std::string writeExr(const std::string &path, const Image &image) {
         Imath::Box2i data(Imath::V2i(image.x, image.y),
                           Imath::V2i(image.x + w - 1, image.y + h - 1));
         const std::string *compression = image.attributes.findText("compression");
-        Imf::Header header(display, data, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y,
-                           compressionOf(compression ? *compression : "zip"));
+        const ExrCompression method = compressionOf(compression ? *compression : "zip");
+        Imf::Header header(display, data, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y, method.method);
+        header.zipCompressionLevel() = method.zipLevel;
         Imf::FrameBuffer frame;
         // OpenEXR writes a channel from a slice of its own type: half channels get their own.
         std::vector<std::vector<half>> halves(static_cast<size_t>(nch));

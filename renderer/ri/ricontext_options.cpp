@@ -194,9 +194,17 @@ bool RiContext::handleOptions(const Request &req) {
             const std::set<std::string> *known = format == "openexr" ? &exr
                                                  : format == "tiff"  ? &tiff
                                                                      : nullptr;
-            if (known && !known->count(c->strings[0]))
-                throw RibError(req.where, "Display \"compression\" \"" + c->strings[0] +
-                                              "\" is not one " + format + " has");
+            // OpenEXR's zip and zips take a zlib level as OIIO names it: "zip:4".
+            const std::string &name = c->strings[0];
+            const size_t colon = name.find(':');
+            const std::string method = name.substr(0, colon);
+            const std::string level = colon == std::string::npos ? "" : name.substr(colon + 1);
+            const bool leveled = colon == std::string::npos ||
+                                 (format == "openexr" && (method == "zip" || method == "zips") &&
+                                  level.size() == 1 && level[0] >= '1' && level[0] <= '9');
+            if (known && (!known->count(method) || !leveled))
+                throw RibError(req.where, "Display \"compression\" \"" + name + "\" is not one " +
+                                              format + " has");
             if (known) d.compression = c->strings[0];
         }
         bool add = !d.name.empty() && d.name[0] == '+';
