@@ -1,5 +1,8 @@
 #include "renderer/film/film.h"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
 
 #if defined(__SSE2__)
@@ -10,8 +13,15 @@ namespace penumbra {
 
 Film::Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout)
     : xres_(xres), yres_(yres), filter_(filter), layout_(layout) {
-    data_.assign(size_t(xres) * yres * floatsPerPixel(), 0.0f);
-    for (size_t i = 0; i < size_t(xres) * yres; ++i) data_[i * floatsPerPixel() + 4] = Infinity;
+    // Rows cleared in parallel: the frame's pages are first touched by all its threads, not
+    // by the one that sets it up.
+    const size_t F = size_t(floatsPerPixel()), row = size_t(xres) * F;
+    data_.reset(new float[row * size_t(yres)]);
+    tbb::parallel_for(0, yres, [&](int y) {
+        float *p = data_.get() + size_t(y) * row;
+        std::fill(p, p + row, 0.0f);
+        for (int x = 0; x < xres; ++x) p[size_t(x) * F + 4] = Infinity;
+    });
 }
 
 PixelRect Film::sampleRect(const PixelRect &p) const {

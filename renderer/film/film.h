@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "renderer/film/channels.h"
@@ -44,7 +45,9 @@ class Film {
         samplesPerPixel_ = std::max(samplesPerPixel, 1);
     }
     bool hasDeepSamples() const { return !deep_.empty(); }
-    size_t bytes() const { return heapBytes(data_) + heapBytes(deep_); }
+    size_t bytes() const {
+        return size_t(xres_) * yres_ * floatsPerPixel() * sizeof(float) + heapBytes(deep_);
+    }
     const std::vector<DeepSample> &deepSamples(int x, int y) const {
         return deep_[size_t(y) * xres_ + x];
     }
@@ -54,7 +57,7 @@ class Film {
     int xres_, yres_;
     FilterTable filter_;
     ChannelLayout layout_;
-    std::vector<float> data_;
+    std::unique_ptr<float[]> data_;              // filled in parallel, so not a vector
     std::vector<std::vector<DeepSample>> deep_;  // per pixel, in sample order
     int samplesPerPixel_ = 1;
 };
