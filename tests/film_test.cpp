@@ -1,7 +1,12 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <sstream>
+
 #include "helpers.h"
+#include "renderer/film/film.h"
 #include "renderer/film/filter.h"
+#include "renderer/util/random.h"
 
 using namespace penumbra;
 
@@ -95,5 +100,64 @@ TEST_CASE("motion-blur noise falls as the filter takes in more samples, for ever
             CHECK(noise < 0.85 * previous);
             previous = noise;
         }
+    }
+}
+
+TEST_CASE("a bucket's samples splat to the bit as one sample at a time would, for every filter") {
+    // Film::addSamples finds a narrow filter's pixels and factors a batch of samples at a time;
+    // here each pixel sums its samples one by one, in order, by FilterTable's own weights.
+    // Two pixels wide or less, wider, and the radial (not separable) Catmull-Rom, 2 wide too.
+    for (const char *name : {"gaussian 2 2", "box 1 1", "triangle 2 1", "gaussian 3 3", "sinc 4 4",
+                             "catmull-rom 4 4", "catmull-rom 2 2"}) {
+        INFO(name);
+        PixelFilterSpec spec;
+        std::istringstream(name) >> spec.name >> spec.xwidth >> spec.ywidth;
+        const FilterTable filter(spec);
+        Film film(13, 11, spec, ChannelLayout{});
+        const PixelRect pixels{5, 3, 13, 11};  // a bucket at the film's right and bottom edges
+        const PixelRect rect = film.sampleRect(pixels);
+        SampleSet S;
+        SampleResults R;
+        std::vector<float> weights;
+        Rng rng(7);
+        // Seven samples a pixel: the batches of four end with a partial one.
+        const size_t n = size_t(rect.width()) * rect.height() * 7;
+        R.reset(n, 0);
+        for (size_t s = 0; s < n; ++s) {
+            S.x.push_back(float(rect.x0) + rng.uniform() * float(rect.width()));
+            S.y.push_back(float(rect.y0) + rng.uniform() * float(rect.height()));
+            for (int c = 0; c < 3; ++c) R.color[3 * s + size_t(c)] = rng.uniform();
+            R.alpha[s] = rng.uniform();
+            R.depth[s] = s % 5 ? 1 + rng.uniform() : Infinity;
+            weights.push_back(s % 3 ? rng.uniform() : 1.0f);
+        }
+        film.addSamples(S, R, pixels, weights.data());
+        const float rx = filter.radiusX(), ry = filter.radiusY();
+        for (int py = pixels.y0; py < pixels.y1; ++py)
+            for (int px = pixels.x0; px < pixels.x1; ++px) {
+                float sum[7] = {0, 0, 0, 0, 0, 0, 0};  // r g b a, weight, w z, depth weight
+                for (size_t s = 0; s < n; ++s) {
+                    const float sx = S.x[s], sy = S.y[s];
+                    if (px < int(std::ceil(sx - rx - 0.5f)) ||
+                        px > int(std::floor(sx + rx - 0.5f)) ||
+                        py < int(std::ceil(sy - ry - 0.5f)) || py > int(std::floor(sy + ry - 0.5f)))
+                        continue;
+                    const float dx = sx - (float(px) + 0.5f), dy = sy - (float(py) + 0.5f);
+                    const float f = filter.separable() ? filter.weightX(dx) * filter.weightY(dy)
+                                                       : filter.weight(dx, dy);
+                    const float w = weights[s] * f;
+                    if (w == 0) continue;
+                    const bool seen = !std::isinf(R.depth[s]);
+                    const float c[7] = {
+                        R.color[3 * s], R.color[3 * s + 1],       R.color[3 * s + 2], R.alpha[s],
+                        1.0f,           seen ? R.depth[s] : 0.0f, seen ? 1.0f : 0.0f};
+                    for (int k = 0; k < 7; ++k) sum[k] += w * c[k];
+                }
+                const float inv = sum[4] != 0 ? 1 / sum[4] : 0;
+                const float *p = film.pixel(px, py);
+                INFO("pixel " << px << " " << py);
+                for (int k = 0; k < 4; ++k) REQUIRE(p[k] == sum[k] * inv);
+                REQUIRE(p[4] == (sum[6] != 0 ? sum[5] / sum[6] : Infinity));
+            }
     }
 }

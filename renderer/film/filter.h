@@ -35,6 +35,14 @@ class FilterTable {
         return fy >= 0 && fy < Size ? tableY_[int(fy)] : 0;
     }
     static constexpr int MaxTaps = 16;  // pixels per row the factors are kept for
+    // What weightX and weightY read, for lookups a batch at a time (Film::addSamples).
+    struct Factors {
+        const float *table;
+        float radius, scale;
+        int size;
+    };
+    Factors factorsX() const { return {tableX_.data(), rx_, scaleX_, Size}; }
+    Factors factorsY() const { return {tableY_.data(), ry_, scaleY_, Size}; }
 
   private:
     static constexpr int Size = 64;
