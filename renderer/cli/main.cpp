@@ -208,9 +208,9 @@ int main(int argc, char **argv) {
     // instead of mapping and unmapping (and faulting in) fresh pages each time.
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    // A thread's heap grows by mprotect, 128 KiB at a time by default: each call holds the
-    // address space's lock against the other threads' page faults. Grow it 16 MiB at a time
-    // (address space only: pages are still touched, and counted, as they are used).
+    // A thread's heap grows by mprotect, 128 KiB at a time by default: each call locks the
+    // address space for writing while the other threads fault pages in. Grow it 16 MiB at a
+    // time (address space only: pages are still touched, and counted, as they are used).
     mallopt(M_TOP_PAD, 16 << 20);
     if (argc > 1 && std::string(argv[1]) == "compare") return compareCommand(argc - 2, argv + 2);
     if (argc > 1 && std::string(argv[1]) == "accuracy")
