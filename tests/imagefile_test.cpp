@@ -161,7 +161,7 @@ TEST_CASE("native OpenEXR: zip takes a zlib level after a colon, level 1 when no
     CHECK(plain == fast);
     CHECK(small.size() < fast.size());
     written("zips:9");  // one row per chunk: too short here for the level to show
-    // A level out of range is the default's, as OIIO ignores it.
+    // A level out of range falls back to the default (a Display naming one is refused earlier).
     CHECK(written("zip:0") == plain);
 }
 
