@@ -184,6 +184,68 @@ TEST_CASE("parser groups arguments into requests and rejects broken arrays") {
     CHECK(lineOf("Color [1 \"a\"]") == 1);                  // mixed array
 }
 
+TEST_CASE("parser number arrays hold the lexer's numbers and lines, across chunk ends too") {
+    // Arrays take a fast path past the tokens: any number, blank, comment or chunk end in them
+    // must come out as the tokens say. The file spans several 64 KiB chunks.
+    std::mt19937 random(11);
+    const char *odd[] = {"+3", "+.5",  "2E1", "1.5e-40", "123456789012345678", "5.",
+                         "-0", "1e+2", ".5",  "-.25e3",  "3.4028234e38",       "7e-46"};
+    const char *blanks[] = {" ", "  ", "\n", "\t", "\r\n", "\f", " # note 1 2\n"};
+    std::string text;
+    for (int r = 0; r < 3000; ++r) {
+        text += "Patch \"bicubic\" \"P\" [";
+        for (int k = 0, n = int(random() % 40); k < n; ++k) {
+            text += blanks[random() % 7 == 0 ? random() % 7 : 0];
+            if (random() % 9 == 0) {
+                text += odd[random() % 12];
+                continue;
+            }
+            text += random() % 2 ? "-" : "";
+            text += std::to_string(random() % 100) + "." + std::to_string(random() % 1000);
+        }
+        text += random() % 2 ? "]\n" : " ] ";
+    }
+    // The reference: the arrays as the lexer's tokens give them.
+    std::vector<std::vector<double>> want;
+    std::vector<int> wantLines;
+    for (const Token &t : lex(text)) {
+        if (t.kind == Token::Name) wantLines.push_back(t.line);
+        if (t.kind == Token::ArrayBegin) want.emplace_back();
+        if (t.kind == Token::Number) want.back().push_back(t.number);
+    }
+    const penumbra::test::Scratch scratch("arrays");
+    const std::string path = (scratch.dir / "arrays.rib").string();
+    std::ofstream(path, std::ios::binary) << text;
+    REQUIRE(text.size() > 3 * (64u << 10));
+    for (bool fromFile : {false, true}) {
+        std::vector<std::vector<double>> got;
+        std::vector<int> lines;
+        RibParser parser([&](const Request &r) {
+            lines.push_back(r.where.line);
+            got.push_back(r.args.at(2).numbers);
+        });
+        if (fromFile)
+            parser.parseFile(path);
+        else
+            parser.parseText(text, "arrays.rib");
+        CHECK(lines == wantLines);
+        REQUIRE(got.size() == want.size());
+        int differ = 0;
+        for (size_t i = 0; i < got.size(); ++i)
+            differ += got[i].size() != want[i].size() ||
+                      std::memcmp(got[i].data(), want[i].data(), got[i].size() * sizeof(double));
+        CHECK(differ == 0);
+    }
+    // An array mixing kinds fails at the line of the first string after its numbers.
+    RibParser parser([](const Request &) {});
+    try {
+        parser.parseText("Color [1\n2 3\n\"a\"]", "p.rib");
+        FAIL("mixed array accepted");
+    } catch (const RibError &e) {
+        CHECK(e.where().line == 3);
+    }
+}
+
 TEST_CASE("ReadArchive: missing and recursive archives are errors, gzip is read") {
     RibParser parser([](const Request &) {});
     CHECK_THROWS_AS(parser.readArchive("does-not-exist.rib", {"x.rib", 4}, {}), RibError);

@@ -330,6 +330,19 @@ TEST_CASE("a frame's content hash covers its own requests and those outside fram
     CHECK(hashes("Format 8 9 1\n" + a + b)[1] != base[1]);
 }
 
+TEST_CASE("content hashes keep their values: finished frames' fingerprints stay valid") {
+    // --resume compares the fingerprints in images written before: a change to the hash, even
+    // one that keeps every property above, would render finished sequences again.
+    const std::string rib =
+        "Format 8 8 1\nDeclare \"k\" \"uniform float\"\nFrameBegin 3\n"
+        "WorldBegin\nSurface \"plastic\" \"Ks\" [0.5] \"k\" 2\n"
+        "Patch \"bilinear\" \"P\" [0 0 0 1 0 0 0 1 0 1 1 0.25]\n"
+        "Sphere 1 -1 1 360\nWorldEnd\nFrameEnd\n";
+    auto scenes = test::parseScenes(rib);
+    REQUIRE(scenes.size() == 1);
+    CHECK(scenes[0]->contentHash == 0xa329e4574414bcfbULL);
+}
+
 TEST_CASE("PixelVariance and maxsamples are read, and bad values are FILE:LINE errors") {
     Diagnostics quiet;
     auto scenes = parseScenes(

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 
 #include "renderer/geometry/triangulate.h"
 
@@ -98,6 +99,11 @@ std::vector<Primvar> sliceVars(const std::vector<Primvar> &vars, const SliceIndi
         Primvar s;
         s.name = v.name;
         s.decl = v.decl;
+        const VarClass cls = v.decl.cls;
+        s.data.reserve(size_t(c) * (cls == VarClass::Constant || cls == VarClass::Uniform ? 1
+                                    : cls == VarClass::Varying ? ix.varying.size()
+                                    : cls == VarClass::Vertex  ? ix.vertex.size()
+                                                               : ix.facevarying.size()));
         auto take = [&](int element) {
             s.data.insert(s.data.end(), v.data.begin() + size_t(element) * c,
                           v.data.begin() + size_t(element + 1) * c);
@@ -172,7 +178,8 @@ ShapeList buildPatch(const std::string &type, const ParamList &params, const Att
     std::shared_ptr<Shape> shape;
     if (bicubic) {
         shape = makeBicubicPatch(P.data(), attrs.uBasis, attrs.vBasis);
-        for (int i = 0; i < 16; ++i) ix.vertex.push_back(i);
+        ix.vertex.resize(16);
+        std::iota(ix.vertex.begin(), ix.vertex.end(), 0);
     } else {
         shape = makeBilinearPatch(P.data());
         ix.vertex = {0, 1, 2, 3};
@@ -215,6 +222,7 @@ ShapeList buildPatchMesh(const std::string &type, int nu, const std::string &uwr
         for (int pu = 0; pu < npu; ++pu) {
             SliceIndices ix;
             ix.uniform = pv * npu + pu;
+            ix.varying.reserve(4), ix.vertex.reserve(bicubic ? 16 : 4);
             for (int dj = 0; dj < 2; ++dj)
                 for (int di = 0; di < 2; ++di)
                     ix.varying.push_back(((pv + dj) % nvaryV) * nvaryU + (pu + di) % nvaryU);
@@ -302,6 +310,7 @@ ShapeList buildPolygons(const std::vector<std::vector<std::vector<int>>> &polygo
             auto shape = makeBilinearPatch(cp);
             SliceIndices ix;
             ix.uniform = int(p);
+            ix.vertex.reserve(4), ix.facevarying.reserve(4);
             for (int k = 0; k < 4; ++k) {
                 ix.vertex.push_back(cornerVertex[idx[k]]);
                 ix.facevarying.push_back(cornerFv[idx[k]]);
@@ -425,6 +434,7 @@ ShapeList buildCurves(const std::string &type, const std::vector<int> &nvertices
             int a = int(varyingBase) + seg, b = int(varyingBase) + (seg + 1) % nvary;
             ix.varying = ix.facevarying = {a, a, b, b};
             int order = cubic ? 4 : 2;
+            ix.vertex.reserve(size_t(order));
             Vec3 cp[4];
             for (int k = 0; k < order; ++k) {
                 int idx = int(vertexBase) + (cubic ? (seg * vstep + k) % nv : (seg + k) % nv);
@@ -554,11 +564,13 @@ ShapeList buildNuPatch(int nu, int uorder, const std::vector<float> &uknot, floa
             int cu = iu - (uorder - 1), cv = iv - (vorder - 1);  // the segment's place
             SliceIndices ix;
             ix.uniform = cv * segU + cu;
+            ix.varying.reserve(4), ix.vertex.reserve(size_t(uorder) * size_t(vorder));
             for (int dj = 0; dj < 2; ++dj)
                 for (int di = 0; di < 2; ++di)
                     ix.varying.push_back((cv + dj) * (segU + 1) + cu + di);
             ix.facevarying = ix.varying;
             std::vector<Vec4> controls;
+            controls.reserve(size_t(uorder) * size_t(vorder));
             for (int b = 0; b < vorder; ++b)
                 for (int a = 0; a < uorder; ++a) {
                     int idx = (cv + b) * nu + (cu + a);

@@ -1,6 +1,7 @@
 #include "renderer/ri/ricontext.h"
 
 #include <algorithm>
+#include <optional>
 #include <string_view>
 
 #include <cmath>
@@ -19,10 +20,13 @@ namespace penumbra {
 using namespace std::literals;
 
 // Sets the primitive's combined motion keys from its transform keys and deformation keys.
-static void placePrimitive(Primitive &prim, TransformKeys worldFromObject,
+static void placePrimitive(Primitive &prim, const TransformKeys &keys,
                            const Mat4 &cameraFromWorld) {
-    if (worldFromObject.matrices.size() > 1 && !worldFromObject.isMoving())
-        worldFromObject = TransformKeys::fromKeys({0.0f}, {worldFromObject.matrices[0]});
+    // Keys that never change are one key (a copy only then: this runs for every primitive).
+    std::optional<TransformKeys> still;
+    if (keys.matrices.size() > 1 && !keys.isMoving())
+        still = TransformKeys::fromKeys({0.0f}, {keys.matrices[0]});
+    const TransformKeys &worldFromObject = still ? *still : keys;
     bool staticTransform = worldFromObject.matrices.size() == 1;
     if (staticTransform && prim.shapeTimes.size() == 1)
         prim.times = {0.0f};
@@ -115,7 +119,14 @@ Mat4 RiContext::currentCameraFromObject() const {
 void RiContext::handle(const Request &req) {
     const std::string &n = req.name;
     hashBefore_ = contentHash_;
-    contentHash_ = hashRequest(req, contentHash_);
+    // A cached shape's key is the request under the declarations in force: one pass for both.
+    std::optional<uint64_t> cacheKey;
+    if (ShapeCache::cacheable(n)) {
+        const auto [content, key] = hashRequests<2>(req, {contentHash_, declarationsHash_});
+        contentHash_ = content, cacheKey = key;
+    } else {
+        contentHash_ = hashRequest(req, contentHash_);
+    }
     if (recordArchive(req) || conditionallySkipped(req)) return;
     if (proceduralDepth_ > 0 &&
         (n == "WorldBegin"sv || n == "WorldEnd"sv || n == "FrameBegin"sv || n == "FrameEnd"sv))
@@ -126,7 +137,8 @@ void RiContext::handle(const Request &req) {
         return;
     }
     if (handleOptions(req) || handleAttributes(req) || handleTransforms(req) ||
-        handleGeometry(req) || handleTextures(req) || handleControl(req) || handleProcedural(req))
+        handleGeometry(req, cacheKey) || handleTextures(req) || handleControl(req) ||
+        handleProcedural(req))
         return;
 
     if (n == "version"sv) return;

@@ -82,7 +82,8 @@ class RiContext {
     bool handleOptions(const Request &req);
     bool handleAttributes(const Request &req);
     bool handleTransforms(const Request &req);
-    bool handleGeometry(const Request &req);
+    // `cacheKey`: the request's key in the shape cache, when its shapes are cached.
+    bool handleGeometry(const Request &req, std::optional<uint64_t> cacheKey);
     bool handleTextures(const Request &req);
     // ricontext_control.cpp: error handling, Bound, inline archives, conditionals.
     bool handleControl(const Request &req);

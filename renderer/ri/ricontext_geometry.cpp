@@ -42,18 +42,17 @@ size_t sum(const std::vector<int> &v) {
 
 }  // namespace
 
-bool RiContext::handleGeometry(const Request &req) {
+bool RiContext::handleGeometry(const Request &req, std::optional<uint64_t> cacheKey) {
     const std::string &n = req.name;
     // The same request as in this frame or the last one: the same shapes (addShapes keeps new
     // ones under the key).
     shapeKey_.reset();
-    if (ShapeCache::cacheable(n)) {
-        uint64_t key = hashRequest(req, declarationsHash_);
-        if (const ShapeList *shapes = shapes_->find(key)) {
+    if (cacheKey) {
+        if (const ShapeList *shapes = shapes_->find(*cacheKey)) {
             addShapes(req, *shapes);
             return true;
         }
-        shapeKey_ = key;
+        shapeKey_ = cacheKey;
     }
     static const std::map<std::string, std::pair<QuadricKind, int>> quadrics = {
         {"Sphere", {QuadricKind::Sphere, 4}},

@@ -152,6 +152,22 @@ double Lexer::numberValue(std::string_view number) const {
     return v;
 }
 
+void Lexer::appendNumbers(std::vector<double> &out) {
+    const char *p = cur_;
+    while (true) {
+        for (; p < end_ && (*p == ' ' || *p == '\n' || *p == '\t' || *p == '\r'); ++p)
+            line_ += *p == '\n';
+        if (p == end_) break;
+        // The decimals next() reads in one pass, under the same condition; others are its.
+        double v;
+        const char *stop = fastDecimal(p, end_, v);
+        if (!stop || stop == end_ || isNumberChar((unsigned char)*stop)) break;
+        out.push_back(v);
+        p = stop;
+    }
+    cur_ = p;
+}
+
 Token Lexer::next() {
     // Blanks and comments, within the chunk but for a refill at its end.
     while (cur_ < end_ || refill()) {

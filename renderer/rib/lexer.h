@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "renderer/util/diagnostics.h"
 
@@ -38,6 +39,10 @@ class Lexer {
     Lexer(std::unique_ptr<RibStream> stream, std::string fileName)
         : stream_(std::move(stream)), file_(std::move(fileName)) {}
     Token next();
+    // Numbers standing one after another from here, appended to `out` with exactly next()'s
+    // values and lines; stops before anything else (a bracket, a name, a comment, a number it
+    // leaves to next(), the end of the chunk). Long number arrays skip a token each.
+    void appendNumbers(std::vector<double> &out);
     static constexpr size_t MaxStringBytes = 64u << 20;
     const std::string &fileName() const { return file_; }
     SourceLocation location(int line) const { return {file_, line}; }

@@ -104,6 +104,11 @@ class RequestReader {
         // Numbers gather in a scratch array, so that each request allocates its own once.
         numbers_.clear();
         while (true) {
+            if (value.kind == RibValue::NumberArray) {
+                const size_t before = numbers_.size();
+                lexer_.appendNumbers(numbers_);
+                haveKind |= numbers_.size() > before;
+            }
             tok_ = lexer_.next();
             if (tok_.kind == Token::End || tok_.kind == Token::Name ||
                 tok_.kind == Token::ArrayBegin)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -38,20 +39,37 @@ inline uint64_t hashBytes(std::string_view s, uint64_t h) {
     return h;
 }
 
-// A fingerprint of what a request says, not where it says it: the same request in two frames
-// (or two files of a sequence) hashes the same.
-inline uint64_t hashRequest(const Request &req, uint64_t h) {
-    h = hashBytes(req.name, h);
+// Fingerprints of what a request says, not where it says it, one per seed: the same request in
+// two frames (or two files of a sequence) hashes the same. The seeds' chains run interleaved, so
+// that two cost little more than one (each step waits on its own chain's multiplies only).
+template <size_t N>
+std::array<uint64_t, N> hashRequests(const Request &req, std::array<uint64_t, N> h) {
+    constexpr uint64_t C = 0x9e3779b97f4a7c15ULL;
+    auto mix = [&h](uint64_t word) {
+        for (uint64_t &x : h) x = mixBits(x ^ (word + C));
+    };
+    auto bytes = [&](std::string_view s) {  // hashBytes
+        mix(s.size());
+        for (size_t i = 0; i < s.size(); i += 8) {
+            uint64_t word = 0;
+            std::memcpy(&word, s.data() + i, std::min<size_t>(8, s.size() - i));
+            mix(word);
+        }
+    };
+    bytes(req.name);
     for (const RibValue &v : req.args) {
-        h = hashValues(h, uint64_t(v.kind), v.size());
+        for (uint64_t &x : h) x = mixBits(x + C);  // hashValues(h, kind, size)
+        mix(uint64_t(v.kind)), mix(v.size()), mix(0);
         for (double d : v.numbers) {
             uint64_t bits;
             std::memcpy(&bits, &d, sizeof bits);
-            h = mixBits(h ^ (bits + 0x9e3779b97f4a7c15ULL));
+            mix(bits);
         }
-        for (const std::string &str : v.strings) h = hashBytes(str, h);
+        for (const std::string &str : v.strings) bytes(str);
     }
     return h;
 }
+
+inline uint64_t hashRequest(const Request &req, uint64_t h) { return hashRequests<1>(req, {h})[0]; }
 
 }  // namespace penumbra

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace penumbra {
@@ -190,12 +191,16 @@ ParamList parseParamList(const Request &req, size_t first, const Declarations &d
         if (wantString) {
             p.strings = value.strings;
         } else {
-            p.floats.reserve(value.numbers.size());
-            for (double v : value.numbers) p.floats.push_back(float(v));
-            for (float v : p.floats)
-                if (!std::isfinite(v))
-                    throw RibError(req.where, req.name + ": parameter \"" + p.name +
-                                                  "\" has a value out of float range");
+            // Converted and checked in loops without a branch per value (they vectorise).
+            p.floats.resize(value.numbers.size());
+            bool finite = true;
+            for (size_t k = 0; k < p.floats.size(); ++k) {
+                p.floats[k] = float(value.numbers[k]);
+                finite &= std::abs(p.floats[k]) <= std::numeric_limits<float>::max();
+            }
+            if (!finite)
+                throw RibError(req.where, req.name + ": parameter \"" + p.name +
+                                              "\" has a value out of float range");
         }
         if (p.declared && !wantString && value.size() % size_t(p.decl.components()) != 0)
             throw RibError(req.where, req.name + ": parameter \"" + p.name + "\" has " +
