@@ -5,9 +5,13 @@
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <random>
 
 #include "helpers.h"
+#include "renderer/film/output.h"
 #include "renderer/render/renderer.h"
 
 using namespace penumbra;
@@ -251,4 +255,141 @@ TEST_CASE("a deep EXR holds every sample's depth and flattens to the flat image,
         CHECK(worst < 1e-4);
         CHECK(mixed > 10);  // edge pixels keep both surfaces' samples at their own depths
     }
+}
+
+namespace {
+
+// Every channel's values and names of an image file, read through OIIO as floats.
+struct ReadBack {
+    std::vector<std::string> channels;
+    std::vector<OIIO::TypeDesc> formats;
+    std::vector<float> pixels;
+    int x = 0, y = 0, width = 0, height = 0;
+    bool operator==(const ReadBack &o) const {
+        return channels == o.channels && formats == o.formats && x == o.x && y == o.y &&
+               width == o.width && height == o.height &&
+               std::memcmp(pixels.data(), o.pixels.data(), pixels.size() * sizeof(float)) == 0 &&
+               pixels.size() == o.pixels.size();
+    }
+};
+
+ReadBack readBack(const std::string &path) {
+    ReadBack r;
+    auto in = OIIO::ImageInput::open(path);
+    REQUIRE(in);
+    const OIIO::ImageSpec &spec = in->spec();
+    r.channels = spec.channelnames, r.formats = spec.channelformats;
+    r.x = spec.x, r.y = spec.y, r.width = spec.width, r.height = spec.height;
+    r.pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
+    in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, r.pixels.data());
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("a streamed display is the file written whole, whatever order its rows finish in") {
+    // Layers (one in half), a crop window, exposure, and a PNG beside them that is not streamed.
+    const fs::path dir = outputDir();
+    const std::string rendered = (dir / "stream.exr").string();
+    const std::string rib = test::orthoHeader(40, 37, 2, "gaussian 2 2") + "Exposure 1.5 2.2\n" +
+                            "CropWindow 0.1 0.9 0.05 1\nOption \"limits\" \"bucketsize\" [8 8]\n" +
+                            "Display \"" + rendered + "\" \"openexr\" \"rgba\"\n" + "Display \"+" +
+                            rendered + "\" \"openexr\" \"color Cs\" \"string type\" [\"half\"]\n" +
+                            "WorldBegin\nSurface \"matte\"\nLightSource \"ambientlight\" 1\n"
+                            "Color [0.5 0.25 1]\nSphere 14 -14 14 360\nWorldEnd\n";
+    Diagnostics quiet;
+    auto scenes = test::parseScenes(rib, &quiet);
+    RenderSettings settings;
+    settings.summary = false;
+    FrameResult frame = renderFrame(*scenes.at(0), settings, quiet);  // streamed by its buckets
+    const ReadBack streamed = readBack(rendered);
+    CHECK(streamed.channels.size() == 7);
+    CHECK(streamed.y == 2);  // the crop window's first row
+
+    // The same film through the writer that writes whole files, and streamed again with its
+    // rows final in a shuffled order of bands; a PNG display comes along unstreamed.
+    const Options &options = scenes[0]->options;
+    FrameMetadata meta;
+    meta.crop = PixelRect{4, 2, 36, 37};
+    auto displaysTo = [&](const std::string &stem) {
+        std::vector<DisplaySpec> d = options.displays;
+        d[0].name = d[1].name = (dir / (stem + ".exr")).string();
+        DisplaySpec png = d[0];
+        png.name = (dir / (stem + ".png")).string(), png.type = "png";
+        d.push_back(png);
+        return d;
+    };
+    const std::vector<DisplaySpec> whole = displaysTo("whole"), bands = displaysTo("bands");
+    writeDisplays(whole, *frame.film, options, meta, quiet);
+    {
+        DisplayWriter writer(bands, *frame.film, options, meta, quiet, true);
+        std::vector<int> starts;
+        for (int y = 0; y < 37; y += 5) starts.push_back(y);
+        std::mt19937 random(5);
+        std::shuffle(starts.begin(), starts.end(), random);
+        for (int y : starts) writer.rowsFinal(y, y + 5);
+        writer.finish();
+    }
+    CHECK(readBack(whole[0].name) == streamed);
+    CHECK(readBack(bands[0].name) == streamed);
+    CHECK(readBack(bands[2].name) == readBack(whole[2].name));
+    CHECK(!fs::exists(bands[0].name + ".penumbra-tmp"));
+
+    // A frame that stops before finish() leaves no file under the display's name, nor a
+    // temporary one; a display that cannot be opened is an error at its Display.
+    std::vector<DisplaySpec> stopped = displaysTo("stopped");
+    {
+        DisplayWriter writer(stopped, *frame.film, options, meta, quiet, true);
+        writer.rowsFinal(0, 20);
+        CHECK(fs::exists(stopped[0].name + ".penumbra-tmp"));
+    }
+    CHECK(!fs::exists(stopped[0].name));
+    CHECK(!fs::exists(stopped[0].name + ".penumbra-tmp"));
+    std::vector<DisplaySpec> nowhere = displaysTo("stopped");
+    nowhere[0].name = nowhere[1].name = (dir / "no-such-folder" / "x.exr").string();
+    nowhere[0].where = {"shot.rib", 7};
+    try {
+        DisplayWriter writer(nowhere, *frame.film, options, meta, quiet, true);
+        FAIL("an EXR display in a missing folder was opened");
+    } catch (const RibError &e) {
+        CHECK(e.where().line == 7);
+        CHECK(std::string(e.what()).find("x.exr") != std::string::npos);
+    }
+}
+
+TEST_CASE("a streamed display writes each row only once it is final") {
+    // An output variable the test sets by hand: a row holds -1 until its band is final.
+    ChannelLayout layout;
+    layout.aovs.push_back({"v", 1, 0});
+    layout.aovFloats = 1;
+    Film film(40, 37, PixelFilterSpec{}, layout);
+    for (int y = 0; y < 37; ++y)
+        for (int x = 0; x < 40; ++x) film.setAov(x, y, 0, -1);
+    DisplaySpec display;
+    display.name = (outputDir() / "final.exr").string(), display.type = "openexr";
+    display.mode = "float v";
+    Options options;
+    Diagnostics quiet;
+    FrameMetadata meta;
+    meta.crop = PixelRect{4, 2, 36, 37};
+    {
+        DisplayWriter writer({display}, film, options, meta, quiet, true);
+        std::vector<int> starts;
+        for (int y = 0; y < 37; y += 3) starts.push_back(y);
+        std::mt19937 random(9);
+        std::shuffle(starts.begin(), starts.end(), random);
+        for (int y0 : starts) {
+            for (int y = y0; y < std::min(y0 + 3, 37); ++y)
+                for (int x = 0; x < 40; ++x) film.setAov(x, y, 0, float(y * 1000 + x));
+            writer.rowsFinal(y0, y0 + 3);
+        }
+        writer.finish();
+    }
+    const ReadBack v = readBack(display.name);
+    REQUIRE(v.pixels.size() == 32 * 35);
+    int wrong = 0;
+    for (int y = 0; y < 35; ++y)
+        for (int x = 0; x < 32; ++x)
+            wrong += v.pixels[size_t(y) * 32 + x] != float((y + 2) * 1000 + x + 4);
+    CHECK(wrong == 0);
 }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <filesystem>
 #include <glm/gtc/type_ptr.hpp>
@@ -11,6 +12,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "renderer/image/exrfile.h"
 #include "renderer/image/imagefile.h"
 #include "renderer/util/random.h"
 
@@ -158,24 +160,38 @@ void write(const std::string &name, const std::string &format, const Image &imag
     if (!error.empty()) throw RibError(where, "cannot write display \"" + name + "\": " + error);
 }
 
-// Writes one image of `channels` to `name` in `format`.
-void writeImage(const std::string &name, const std::string &format, const std::string &compression,
-                const std::vector<OutChannel> &channels, const Film &film, const Options &options,
-                const FrameMetadata &meta, const SourceLocation &where) {
-    // OpenEXR holds the crop window as its data window; other formats keep the full frame.
-    PixelRect rect{0, 0, film.width(), film.height()};
-    if (format == "openexr" && !meta.crop.empty()) rect = meta.crop;
-    int nch = int(channels.size()), w = rect.width(), h = rect.height();
+// One file of the frame's displays: its channels, the film's pixels it holds (OpenEXR keeps the
+// crop window as its data window; other formats the full frame), and its image.
+struct ImageFile {
+    DisplaySpec display;  // the first of the displays it holds
+    std::string format;
+    std::vector<OutChannel> channels;
+    bool deep = false;
+    PixelRect rect;
     Image image;
+    int rowsConverted = 0;  // image rows filled from the film so far
+    // A scanline OpenEXR file takes its rows as they become final, under a temporary name.
+    std::unique_ptr<ExrScanlineWriter> stream;
+    std::string streamPath;
+};
+
+// The image's size, channels and attributes: what the file records besides its pixels.
+void describeImage(ImageFile &file, const Film &film, const Options &options,
+                   const FrameMetadata &meta) {
+    PixelRect rect{0, 0, film.width(), film.height()};
+    if (file.format == "openexr" && !meta.crop.empty()) rect = meta.crop;
+    file.rect = rect;
+    int nch = int(file.channels.size()), w = rect.width(), h = rect.height();
+    Image &image = file.image;
     image.width = w, image.height = h;
     image.x = rect.x0, image.y = rect.y0;
     image.fullWidth = film.width(), image.fullHeight = film.height();
-    for (const OutChannel &c : channels) {
+    for (const OutChannel &c : file.channels) {
         image.channels.push_back(c.name);
         image.types.push_back(c.type);
     }
     ImageAttributes &attr = image.attributes;
-    if (!compression.empty()) attr.text["compression"] = compression;
+    if (!file.display.compression.empty()) attr.text["compression"] = file.display.compression;
     attr.text["Software"] = "Penumbra " PENUMBRA_VERSION;
     // The camera, always (depth maps need it; compositors use it), and how the frame was made.
     attr.floats["worldtocamera"] = rowMajor(meta.cameraFromWorld);
@@ -196,16 +212,22 @@ void writeImage(const std::string &name, const std::string &format, const std::s
           << options.shutterClose << ", seed " << meta.seed << ", hider " << meta.hider;
     if (!meta.fingerprint.empty()) about << ", fingerprint " << meta.fingerprint;
     attr.text["ImageDescription"] = about.str();
+    image.pixels.resize(size_t(w) * h * nch);
+}
 
-    std::vector<float> &pixels = image.pixels;
-    pixels.resize(size_t(w) * h * nch);
-    // Rows in parallel: the frame's threads are idle, and each pixel's dither is its own.
-    tbb::parallel_for(0, h, [&](int y) {
+// Image rows [r0, r1) from the film: exposure, quantization and dither, each pixel on its own.
+// In parallel, or on this thread alone (a bucket thread streaming rows: the others render).
+void convertRows(ImageFile &file, const Film &film, const Options &options,
+                 const FrameMetadata &meta, int r0, int r1, bool parallel) {
+    const int nch = int(file.channels.size()), w = file.rect.width();
+    const PixelRect &rect = file.rect;
+    std::vector<float> &pixels = file.image.pixels;
+    auto row = [&](int y) {
         for (int x = 0; x < w; ++x) {
             int fx = rect.x0 + x, fy = rect.y0 + y;
             const float *p = film.pixel(fx, fy);
             for (int c = 0; c < nch; ++c) {
-                const OutChannel &ch = channels[size_t(c)];
+                const OutChannel &ch = file.channels[size_t(c)];
                 float v = p[ch.source];
                 if (ch.source == 4 && std::isinf(v)) v = std::numeric_limits<float>::max();
                 if (ch.exposed) {
@@ -227,9 +249,21 @@ void writeImage(const std::string &name, const std::string &format, const std::s
                 pixels[(size_t(y) * w + x) * nch + c] = v;
             }
         }
-    });
+    };
+    if (parallel)
+        tbb::parallel_for(r0, r1, row);
+    else
+        for (int y = r0; y < r1; ++y) row(y);
+    file.rowsConverted = std::max(file.rowsConverted, r1);
+}
 
-    write(name, format, image, where);
+// A streamed file that cannot be written: its temporary file goes, the display's error is thrown.
+[[noreturn]] void fail(ImageFile &file, const std::string &why) {
+    std::error_code ec;
+    file.stream.reset();
+    if (!file.streamPath.empty()) std::filesystem::remove(file.streamPath, ec);
+    throw RibError(file.display.where,
+                   "cannot write display \"" + file.display.name + "\": " + why);
 }
 
 // An OpenEXR deep image of every sample each pixel saw, front to back. A pixel's samples lie
@@ -277,25 +311,38 @@ void writeDeepImage(const std::string &name, const std::string &compression, con
 
 }  // namespace
 
-void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
-                   const Options &options, const FrameMetadata &meta, Diagnostics &diagnostics) {
+struct DisplayWriter::Files {
+    std::vector<ImageFile> files;
+};
+
+DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Film &film,
+                             const Options &options, const FrameMetadata &meta,
+                             Diagnostics &diagnostics, bool stream)
+    : film_(film),
+      options_(options),
+      meta_(meta),
+      files_(std::make_unique<Files>()),
+      rowFinal_(size_t(film.height()), 0) {
     // Displays naming one OpenEXR file become its channels, in order; the first display's
     // compression holds for the file. Other formats hold one display each.
     std::vector<bool> done(displays.size(), false);
     for (size_t i = 0; i < displays.size(); ++i) {
         if (done[i]) continue;
         const DisplaySpec &first = displays[i];
+        ImageFile file;
+        file.display = first;
         if (isDeepDisplayType(first.type)) {
             done[i] = true;
             if (first.mode != "rgba" && first.mode != "rgbaz" && first.mode != "rgb")
                 diagnostics.warningOnce(
                     "deepmode:" + first.mode, first.where,
                     "deep displays hold R G B A Z; mode \"" + first.mode + "\" ignored");
-            writeDeepImage(first.name, first.compression, film, options, meta, first.where);
+            file.deep = true;
+            files_->files.push_back(std::move(file));
             continue;
         }
         std::string format = displayFormat(first);
-        std::vector<OutChannel> channels;
+        std::vector<OutChannel> &channels = file.channels;
         std::vector<size_t> members{i};
         if (format == "openexr")
             for (size_t j = i + 1; j < displays.size(); ++j)
@@ -325,9 +372,113 @@ void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
             }
         }
         if (channels.empty()) continue;
-        writeImage(first.name, format, first.compression, channels, film, options, meta,
-                   first.where);
+        file.format = format;
+        describeImage(file, film, options, meta);
+        files_->files.push_back(std::move(file));
     }
+    if (!stream) return;
+    ImageFile *opening = nullptr;
+    try {
+        for (ImageFile &file : files_->files) {
+            if (file.deep || file.format != "openexr") continue;
+            opening = &file;
+            file.streamPath = file.display.name + ".penumbra-tmp";
+            // The other buckets go on while one thread writes: it compresses alone.
+            file.stream = std::make_unique<ExrScanlineWriter>(file.streamPath, file.image, 0);
+        }
+    } catch (const std::exception &e) {
+        std::error_code ec;
+        for (ImageFile &file : files_->files)
+            if (file.stream && &file != opening) {
+                file.stream.reset();
+                std::filesystem::remove(file.streamPath, ec);
+            }
+        fail(*opening, e.what());
+    }
+}
+
+DisplayWriter::~DisplayWriter() {
+    // An unfinished frame leaves no file under its display's name, nor a temporary one.
+    std::error_code ec;
+    for (ImageFile &file : files_->files)
+        if (file.stream) {
+            file.stream.reset();
+            std::filesystem::remove(file.streamPath, ec);
+        }
+}
+
+void DisplayWriter::rowsFinal(int y0, int y1) {
+    {
+        std::lock_guard lock(mutex_);
+        for (int y = std::max(y0, 0); y < std::min(y1, film_.height()); ++y)
+            rowFinal_[size_t(y)] = 1;
+        // One thread writes at a time; the one writing takes these rows before it stops.
+        if (writing_ || failed_) return;
+        writing_ = true;
+    }
+    try {
+        while (true) {
+            // Each streamed file's next run of final rows, found under the lock.
+            std::vector<std::pair<ImageFile *, int>> runs;
+            {
+                std::lock_guard lock(mutex_);
+                for (ImageFile &file : files_->files) {
+                    if (!file.stream) continue;
+                    int end = file.rowsConverted;
+                    while (end < file.image.height && rowFinal_[size_t(file.rect.y0 + end)]) ++end;
+                    if (end > file.rowsConverted) runs.emplace_back(&file, end);
+                }
+                if (runs.empty()) {
+                    writing_ = false;
+                    return;
+                }
+            }
+            for (auto [file, end] : runs) {
+                const int start = file->rowsConverted;
+                convertRows(*file, film_, options_, meta_, start, end, false);
+                try {
+                    file->stream->writeRows(end - start);
+                } catch (const std::exception &e) {
+                    fail(*file, e.what());
+                }
+            }
+        }
+    } catch (...) {
+        std::lock_guard lock(mutex_);
+        writing_ = false, failed_ = true;
+        throw;
+    }
+}
+
+void DisplayWriter::finish() {
+    for (ImageFile &file : files_->files) {
+        const DisplaySpec &d = file.display;
+        if (file.deep) {
+            writeDeepImage(d.name, d.compression, film_, options_, meta_, d.where);
+            continue;
+        }
+        const int start = file.rowsConverted;
+        convertRows(file, film_, options_, meta_, start, file.image.height, true);
+        if (!file.stream) {
+            write(d.name, file.format, file.image, d.where);
+            continue;
+        }
+        try {
+            file.stream->writeRows(file.image.height - start);
+            file.stream.reset();  // closes the file
+        } catch (const std::exception &e) {
+            fail(file, e.what());
+        }
+        std::error_code ec;
+        std::filesystem::rename(file.streamPath, d.name, ec);
+        if (ec) fail(file, ec.message());
+    }
+}
+
+void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
+                   const Options &options, const FrameMetadata &meta, Diagnostics &diagnostics) {
+    DisplayWriter writer(displays, film, options, meta, diagnostics, false);
+    writer.finish();
 }
 
 }  // namespace penumbra

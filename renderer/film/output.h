@@ -2,7 +2,10 @@
 // OpenEXR (renderer/image), and depth files (zfile, shadow) with their camera matrices.
 #pragma once
 
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "renderer/film/film.h"
 #include "renderer/scene/options.h"
@@ -41,5 +44,33 @@ void checkDisplayWritable(const DisplaySpec &display);
 // cannot write warns and is skipped; a file that cannot be written is a RibError.
 void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
                    const Options &options, const FrameMetadata &meta, Diagnostics &diagnostics);
+
+// The same files, written while the frame renders where they can be: streamed, a scanline
+// OpenEXR file takes each run of rows once they are final, while other buckets still render (so
+// compressing it costs the frame no serial time); other files are written whole by finish().
+// Streamed files are written under a temporary name and renamed by finish(): a frame that stops
+// (an error, a failed display) leaves none under the display's name, and no temporary file.
+class DisplayWriter {
+  public:
+    DisplayWriter(const std::vector<DisplaySpec> &displays, const Film &film,
+                  const Options &options, const FrameMetadata &meta, Diagnostics &diagnostics,
+                  bool stream);
+    ~DisplayWriter();
+    // The film's rows [y0, y1) hold their final values. Any thread, any order; the rows that now
+    // follow the written ones are written by this thread, or by the one already writing.
+    void rowsFinal(int y0, int y1);
+    // Writes what is left of every file (all rows final) and puts it in place.
+    void finish();
+
+  private:
+    struct Files;
+    const Film &film_;
+    const Options &options_;
+    FrameMetadata meta_;
+    std::unique_ptr<Files> files_;
+    std::mutex mutex_;
+    std::vector<char> rowFinal_;
+    bool writing_ = false, failed_ = false;
+};
 
 }  // namespace penumbra

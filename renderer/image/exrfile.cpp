@@ -16,6 +16,7 @@
 #include <Imath/half.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <exception>
 
@@ -78,8 +79,16 @@ Imath::M44f matrixOf(const std::vector<float> &v) {
 
 }  // namespace
 
-std::string writeExr(const std::string &path, const Image &image) {
-    try {
+struct ExrScanlineWriter::File {
+    const Image &image;
+    Imf::Header header;
+    Imf::FrameBuffer frame;
+    // OpenEXR writes a channel from a slice of its own type: half channels get their own.
+    std::vector<std::vector<half>> halves;
+    std::unique_ptr<Imf::OutputFile> out;
+    int rows = 0;
+
+    File(const std::string &path, const Image &image, int threads) : image(image) {
         int w = image.width, h = image.height, nch = image.channelCount();
         int fw = image.fullWidth ? image.fullWidth : w,
             fh = image.fullHeight ? image.fullHeight : h;
@@ -88,12 +97,10 @@ std::string writeExr(const std::string &path, const Image &image) {
                           Imath::V2i(image.x + w - 1, image.y + h - 1));
         const std::string *compression = image.attributes.findText("compression");
         const ExrCompression method = compressionOf(compression ? *compression : "zip");
-        Imf::Header header(display, data, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y, method.method);
+        header =
+            Imf::Header(display, data, 1, Imath::V2f(0, 0), 1, Imf::INCREASING_Y, method.method);
         header.zipCompressionLevel() = method.zipLevel;
-        Imf::FrameBuffer frame;
-        // OpenEXR writes a channel from a slice of its own type: half channels get their own.
-        std::vector<std::vector<half>> halves(static_cast<size_t>(nch));
-        size_t n = size_t(w) * size_t(h);
+        halves.resize(size_t(nch));
         for (int c = 0; c < nch; ++c) {
             const std::string &name = image.channels[size_t(c)];
             // OpenEXR holds half, float and uint: quantized channels become half, as in OIIO.
@@ -105,8 +112,7 @@ std::string writeExr(const std::string &path, const Image &image) {
                 continue;
             }
             std::vector<half> &hv = halves[size_t(c)];
-            hv.resize(n);
-            for (size_t i = 0; i < n; ++i) hv[i] = half(image.pixels[i * size_t(nch) + size_t(c)]);
+            hv.resize(size_t(w) * size_t(h));
             header.channels().insert(name, Imf::Channel(Imf::HALF));
             frame.insert(name, Imf::Slice::Make(Imf::HALF, hv.data(), data, sizeof(half),
                                                 sizeof(half) * size_t(w)));
@@ -123,15 +129,38 @@ std::string writeExr(const std::string &path, const Image &image) {
             else if (value.size() == 1)
                 header.insert(exrName(name), Imf::FloatAttribute(value[0]));
         }
+        if (threads > 0 && Imf::globalThreadCount() != threads) Imf::setGlobalThreadCount(threads);
+        out = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
+        out->setFrameBuffer(frame);
+    }
+
+    void writeRows(int count) {
+        const size_t w = size_t(image.width), nch = size_t(image.channelCount());
+        const size_t first = size_t(rows) * w, last = size_t(rows + count) * w;
+        for (size_t c = 0; c < nch; ++c)
+            for (size_t i = first; !halves[c].empty() && i < last; ++i)
+                halves[c][i] = half(image.pixels[i * nch + c]);
+        out->writePixels(count);
+        rows += count;
+    }
+};
+
+ExrScanlineWriter::ExrScanlineWriter(const std::string &path, const Image &image, int threads)
+    : file_(std::make_unique<File>(path, image, threads)) {}
+ExrScanlineWriter::~ExrScanlineWriter() = default;
+void ExrScanlineWriter::writeRows(int count) {
+    if (count > 0) file_->writeRows(std::min(count, file_->image.height - file_->rows));
+}
+int ExrScanlineWriter::rowsWritten() const { return file_->rows; }
+
+std::string writeExr(const std::string &path, const Image &image) {
+    try {
         // Chunks compress on OpenEXR's threads, as many as the frame may use: while a frame is
         // written its bucket threads are idle (none: the caller compresses them itself).
         int threads =
             int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-        int pool = threads > 1 ? threads : 0;
-        if (Imf::globalThreadCount() != pool) Imf::setGlobalThreadCount(pool);
-        Imf::OutputFile out(path.c_str(), header, pool);
-        out.setFrameBuffer(frame);
-        out.writePixels(h);
+        ExrScanlineWriter out(path, image, threads > 1 ? threads : 0);
+        out.writeRows(image.height);
         return "";
     } catch (const std::exception &e) {
         return e.what();

@@ -2,6 +2,7 @@
 // format of a render's own output (flat scanlines; deep images go through the plugin).
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "renderer/image/image.h"
@@ -11,6 +12,22 @@ namespace penumbra {
 // Writes a flat image with OIIO's names for its attributes mapped to OpenEXR's (worldtocamera
 // as worldToCamera, ImageDescription as comments), as OIIO would: "" or why not.
 std::string writeExr(const std::string &path, const Image &image);
+
+// The same file written a band of rows at a time, top to bottom, from an image whose pixels are
+// filled as it goes (a frame's rows, as its buckets finish). Throws what OpenEXR throws.
+class ExrScanlineWriter {
+  public:
+    // `threads`: OpenEXR's threads compressing chunks; 0, the calling thread compresses them.
+    ExrScanlineWriter(const std::string &path, const Image &image, int threads);
+    ~ExrScanlineWriter();
+    // Writes the next `count` rows of image.pixels (rows of the data window, from its top).
+    void writeRows(int count);
+    int rowsWritten() const;
+
+  private:
+    struct File;
+    std::unique_ptr<File> file_;
+};
 // Reads the header's attributes (under the same names) and the windows: "" or why not.
 std::string readExrHeader(const std::string &path, Image &image);
 // Whether the file starts as an OpenEXR file does.

@@ -7,7 +7,9 @@
 #include <mutex>
 #include <numeric>
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include "renderer/film/output.h"
 #include "renderer/raytrace/raytracer.h"
@@ -220,84 +222,10 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     int bucketCount = bx * by;
     errorSquares.assign(size_t(bucketCount), 0.0);
     std::mutex progressMutex;
-    auto frameStart = Clock::now();
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, bucketCount, 1),
-        [&](const tbb::blocked_range<int> &range) {
-            for (int b = range.begin(); b < range.end(); ++b) {
-                int i = b % bx, j = b / bx;
-                Bucket bucket;
-                bucket.index = b;
-                bucket.pixels = PixelRect{crop.x0 + i * bw, crop.y0 + j * bh,
-                                          std::min(crop.x1, crop.x0 + (i + 1) * bw),
-                                          std::min(crop.y1, crop.y0 + (j + 1) * bh)};
-                PixelRect rect = frame.film.sampleRect(bucket.pixels);
-                BucketSampler sampler(frame.sampling, adaptive, rect);
-                method->renderBucket(bucket, sampler);
-                const uint64_t sampleBytes = sampler.bytes();
-                sampleMemory.add(sampleBytes);
-                auto t0 = Clock::now();
-                frame.film.addSamples(sampler.samples(), sampler.results(), bucket.pixels,
-                                      sampler.weights());
-                // The bucket's own pixels: what they took, for the sampler's outputs and stats.
-                uint64_t taken = 0;
-                std::vector<uint64_t> bucketHistogram(histogram.size(), 0);
-                double squares = 0, largest = 0;
-                for (int py = bucket.pixels.y0; py < bucket.pixels.y1; ++py)
-                    for (int px = bucket.pixels.x0; px < bucket.pixels.x1; ++px) {
-                        size_t p = size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
-                        int count = sampler.sampleCount(p);
-                        float variance = sampler.variance(p);
-                        taken += uint64_t(count);
-                        ++bucketHistogram[size_t(count / frame.sampling.perPixel() - 1)];
-                        squares += variance;
-                        largest = std::max(largest, double(variance));
-                        if (countAov) frame.film.setAov(px, py, countAov->offset, float(count));
-                        if (varianceAov) frame.film.setAov(px, py, varianceAov->offset, variance);
-                    }
-                TimedCount &c = filtered.local();
-                c.time.add(t0, Clock::now());
-                c.count += taken;
-                sampleMemory.remove(sampleBytes);
-                if (adaptive.enabled()) {
-                    std::lock_guard lock(statsMutex);
-                    for (size_t b = 0; b < histogram.size(); ++b)
-                        histogram[b] += bucketHistogram[b];
-                    errorSquares[size_t(b)] = squares;
-                    errorMax = std::max(errorMax, largest);
-                }
-                int done = ++bucketsDone;
-                if (settings.progress && pass.summary) {
-                    std::lock_guard lock(progressMutex);
-                    double el = seconds(frameStart, Clock::now());
-                    double eta = done > 0 ? el * (bucketCount - done) / done : 0;
-                    int width = 30, filled = width * done / std::max(1, bucketCount);
-                    const SequencePosition &seq = settings.sequence;
-                    char frameOf[48], left[64];
-                    int n = std::snprintf(frameOf, sizeof frameOf, "frame %d", seq.index);
-                    if (seq.count > 0)
-                        std::snprintf(frameOf + n, sizeof frameOf - size_t(n), "/%lld", seq.count);
-                    n = std::snprintf(left, sizeof left, "%.1fs left", eta);
-                    if (seq.count > seq.index) {
-                        // The frames after this one, at the pace so far (this frame's if first).
-                        double per = seq.secondsPerFrame > 0 ? seq.secondsPerFrame : el + eta;
-                        double rest = eta + per * double(seq.count - seq.index);
-                        std::snprintf(left + n, sizeof left - size_t(n), ", sequence %.0fs left",
-                                      rest);
-                    }
-                    std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ", frameOf,
-                                 width, std::string(size_t(filled), '#').c_str(), done, bucketCount,
-                                 el, left);
-                    if (done == bucketCount) std::fprintf(stderr, "\n");
-                }
-            }
-        },
-        tbb::simple_partitioner());
-    method->addStats(stats);
-    if (tracer) tracer->addStats(stats);
 
-    // Displays.
-    auto t0 = Clock::now();
+    // The displays, opened before the buckets: a streamed file takes each row of buckets once
+    // all of them are done, while the others render.
+    std::unique_ptr<DisplayWriter> writer;
     if (pass.writeDisplays) {
         FrameMetadata meta;
         meta.cameraFromWorld = options.cameraFromWorld.matrices[0];
@@ -311,8 +239,119 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         std::vector<DisplaySpec> displays;
         for (size_t d = 0; d < options.displays.size(); ++d)
             displays.push_back(frameDisplay(options, scene.frame, d, settings));
-        writeDisplays(displays, frame.film, options, meta, diagnostics);
+        writer =
+            std::make_unique<DisplayWriter>(displays, frame.film, options, meta, diagnostics, true);
+        writer->rowsFinal(0, crop.y0);  // rows outside the crop window stay as they are
+        writer->rowsFinal(crop.y1, frame.film.height());
     }
+    std::vector<std::atomic<int>> rowBucketsLeft(static_cast<size_t>(by));
+    for (auto &left : rowBucketsLeft) left = bx;
+
+    // Buckets in rows, top to bottom, so that rows finish in order; within a row the threads
+    // start as far apart as they can (neighbours share the pieces they dice), and each pixel's
+    // samples come from its own seed, so the order changes no image.
+    const int threads = std::max(1, std::min(tbb::this_task_arena::max_concurrency(),
+                                             int(tbb::global_control::active_value(
+                                                 tbb::global_control::max_allowed_parallelism))));
+    std::vector<int> order;
+    const int stride = (bx + threads - 1) / threads;
+    for (int j = 0; j < by; ++j)
+        for (int k = 0; k < stride * threads; ++k)
+            if (int i = (k % threads) * stride + k / threads; i < bx) order.push_back(j * bx + i);
+    std::atomic<int> nextBucket{0};
+    std::atomic<bool> stopped{false};
+    auto frameStart = Clock::now();
+    tbb::parallel_for(
+        0, threads,
+        [&](int) {
+            try {
+                while (!stopped) {
+                    const int k = nextBucket++;
+                    if (k >= bucketCount) break;
+                    const int b = order[size_t(k)];
+                    int i = b % bx, j = b / bx;
+                    Bucket bucket;
+                    bucket.index = b;
+                    bucket.pixels = PixelRect{crop.x0 + i * bw, crop.y0 + j * bh,
+                                              std::min(crop.x1, crop.x0 + (i + 1) * bw),
+                                              std::min(crop.y1, crop.y0 + (j + 1) * bh)};
+                    PixelRect rect = frame.film.sampleRect(bucket.pixels);
+                    BucketSampler sampler(frame.sampling, adaptive, rect);
+                    method->renderBucket(bucket, sampler);
+                    const uint64_t sampleBytes = sampler.bytes();
+                    sampleMemory.add(sampleBytes);
+                    auto t0 = Clock::now();
+                    frame.film.addSamples(sampler.samples(), sampler.results(), bucket.pixels,
+                                          sampler.weights());
+                    // The bucket's own pixels: what they took, for the sampler's outputs and stats.
+                    uint64_t taken = 0;
+                    std::vector<uint64_t> bucketHistogram(histogram.size(), 0);
+                    double squares = 0, largest = 0;
+                    for (int py = bucket.pixels.y0; py < bucket.pixels.y1; ++py)
+                        for (int px = bucket.pixels.x0; px < bucket.pixels.x1; ++px) {
+                            size_t p = size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
+                            int count = sampler.sampleCount(p);
+                            float variance = sampler.variance(p);
+                            taken += uint64_t(count);
+                            ++bucketHistogram[size_t(count / frame.sampling.perPixel() - 1)];
+                            squares += variance;
+                            largest = std::max(largest, double(variance));
+                            if (countAov) frame.film.setAov(px, py, countAov->offset, float(count));
+                            if (varianceAov)
+                                frame.film.setAov(px, py, varianceAov->offset, variance);
+                        }
+                    TimedCount &c = filtered.local();
+                    c.time.add(t0, Clock::now());
+                    c.count += taken;
+                    sampleMemory.remove(sampleBytes);
+                    if (adaptive.enabled()) {
+                        std::lock_guard lock(statsMutex);
+                        for (size_t b = 0; b < histogram.size(); ++b)
+                            histogram[b] += bucketHistogram[b];
+                        errorSquares[size_t(b)] = squares;
+                        errorMax = std::max(errorMax, largest);
+                    }
+                    int done = ++bucketsDone;
+                    if (settings.progress && pass.summary) {
+                        std::lock_guard lock(progressMutex);
+                        double el = seconds(frameStart, Clock::now());
+                        double eta = done > 0 ? el * (bucketCount - done) / done : 0;
+                        int width = 30, filled = width * done / std::max(1, bucketCount);
+                        const SequencePosition &seq = settings.sequence;
+                        char frameOf[48], left[64];
+                        int n = std::snprintf(frameOf, sizeof frameOf, "frame %d", seq.index);
+                        if (seq.count > 0)
+                            std::snprintf(frameOf + n, sizeof frameOf - size_t(n), "/%lld",
+                                          seq.count);
+                        n = std::snprintf(left, sizeof left, "%.1fs left", eta);
+                        if (seq.count > seq.index) {
+                            // The frames after this one, at the pace so far (this frame's if
+                            // first).
+                            double per = seq.secondsPerFrame > 0 ? seq.secondsPerFrame : el + eta;
+                            double rest = eta + per * double(seq.count - seq.index);
+                            std::snprintf(left + n, sizeof left - size_t(n),
+                                          ", sequence %.0fs left", rest);
+                        }
+                        std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ",
+                                     frameOf, width, std::string(size_t(filled), '#').c_str(), done,
+                                     bucketCount, el, left);
+                        if (done == bucketCount) std::fprintf(stderr, "\n");
+                    }
+                    if (--rowBucketsLeft[size_t(j)] == 0 && writer)
+                        writer->rowsFinal(bucket.pixels.y0, bucket.pixels.y1);
+                }
+            } catch (...) {
+                stopped = true;  // the other threads take no more buckets
+                throw;
+            }
+        },
+        tbb::simple_partitioner());
+    method->addStats(stats);
+    if (tracer) tracer->addStats(stats);
+
+    // What the displays have not taken yet.
+    auto t0 = Clock::now();
+    if (writer) writer->finish();
     auto end = Clock::now();
     stats.output = seconds(t0, end);
     TimedCount counted = filtered.sum();
