@@ -29,45 +29,48 @@ struct Request {
     SourceLocation where;
 };
 
-inline uint64_t hashBytes(std::string_view s, uint64_t h) {
-    h = mixBits(h ^ (s.size() + 0x9e3779b97f4a7c15ULL));
-    for (size_t i = 0; i < s.size(); i += 8) {
-        uint64_t word = 0;
-        std::memcpy(&word, s.data() + i, std::min<size_t>(8, s.size() - i));
-        h = mixBits(h ^ (word + 0x9e3779b97f4a7c15ULL));
-    }
-    return h;
-}
-
-// Fingerprints of what a request says, not where it says it, one per seed: the same request in
-// two frames (or two files of a sequence) hashes the same. The seeds' chains run interleaved, so
-// that two cost little more than one (each step waits on its own chain's multiplies only).
+// Hash chains, one per seed, that take the same words: run interleaved, two cost little more
+// than one (each step waits on its own chain's multiplies only).
 template <size_t N>
-std::array<uint64_t, N> hashRequests(const Request &req, std::array<uint64_t, N> h) {
-    constexpr uint64_t C = 0x9e3779b97f4a7c15ULL;
-    auto mix = [&h](uint64_t word) {
-        for (uint64_t &x : h) x = mixBits(x ^ (word + C));
-    };
-    auto bytes = [&](std::string_view s) {  // hashBytes
+struct HashChains {
+    std::array<uint64_t, N> h;
+    void mix(uint64_t word) {
+        for (uint64_t &x : h) x = mixBits(x ^ (word + 0x9e3779b97f4a7c15ULL));
+    }
+    void bytes(std::string_view s) {
         mix(s.size());
         for (size_t i = 0; i < s.size(); i += 8) {
             uint64_t word = 0;
             std::memcpy(&word, s.data() + i, std::min<size_t>(8, s.size() - i));
             mix(word);
         }
-    };
-    bytes(req.name);
+    }
+};
+
+inline uint64_t hashBytes(std::string_view s, uint64_t h) {
+    HashChains<1> c{{h}};
+    c.bytes(s);
+    return c.h[0];
+}
+
+// Fingerprints of what a request says, not where it says it, one per seed: the same request in
+// two frames (or two files of a sequence) hashes the same.
+template <size_t N>
+std::array<uint64_t, N> hashRequests(const Request &req, std::array<uint64_t, N> seeds) {
+    HashChains<N> c{seeds};
+    c.bytes(req.name);
     for (const RibValue &v : req.args) {
-        for (uint64_t &x : h) x = mixBits(x + C);  // hashValues(h, kind, size)
-        mix(uint64_t(v.kind)), mix(v.size()), mix(0);
+        for (uint64_t &x : c.h)
+            x = mixBits(x + 0x9e3779b97f4a7c15ULL);  // hashValues(h, kind, size)
+        c.mix(uint64_t(v.kind)), c.mix(v.size()), c.mix(0);
         for (double d : v.numbers) {
             uint64_t bits;
             std::memcpy(&bits, &d, sizeof bits);
-            mix(bits);
+            c.mix(bits);
         }
-        for (const std::string &str : v.strings) bytes(str);
+        for (const std::string &str : v.strings) c.bytes(str);
     }
-    return h;
+    return c.h;
 }
 
 inline uint64_t hashRequest(const Request &req, uint64_t h) { return hashRequests<1>(req, {h})[0]; }
