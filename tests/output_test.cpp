@@ -334,14 +334,17 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     CHECK(readBack(bands[0].name) == streamed);
     CHECK(readBack(bands[2].name) == readBack(whole[2].name));
     CHECK(!fs::exists(bands[0].name + ".penumbra-tmp"));
+    CHECK(fs::status(bands[0].name).permissions() == fs::status(whole[0].name).permissions());
 
-    // A frame that stops before finish() leaves no file under the display's name, nor a
-    // temporary one; a display that cannot be opened is an error at its Display.
+    // While the frame renders its file has no name, so a render that stops or is killed before
+    // finish() leaves no file behind; a display that cannot be written is an error at its
+    // Display.
     std::vector<DisplaySpec> stopped = displaysTo("stopped");
     {
         DisplayWriter writer(stopped, *frame.film, options, meta, quiet, true);
         writer.rowsFinal(0, 20);
-        CHECK(fs::exists(stopped[0].name + ".penumbra-tmp"));
+        CHECK(!fs::exists(stopped[0].name));
+        CHECK(!fs::exists(stopped[0].name + ".penumbra-tmp"));
     }
     CHECK(!fs::exists(stopped[0].name));
     CHECK(!fs::exists(stopped[0].name + ".penumbra-tmp"));
@@ -350,7 +353,8 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     nowhere[0].where = {"shot.rib", 7};
     try {
         DisplayWriter writer(nowhere, *frame.film, options, meta, quiet, true);
-        FAIL("an EXR display in a missing folder was opened");
+        writer.finish();
+        FAIL("an EXR display in a missing folder was written");
     } catch (const RibError &e) {
         CHECK(e.where().line == 7);
         CHECK(std::string(e.what()).find("x.exr") != std::string::npos);

@@ -14,6 +14,7 @@
 
 #include "renderer/image/exrfile.h"
 #include "renderer/image/imagefile.h"
+#include "renderer/image/unnamedfile.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
@@ -170,9 +171,9 @@ struct ImageFile {
     PixelRect rect;
     Image image;
     int rowsConverted = 0;  // image rows filled from the film so far
-    // A scanline OpenEXR file takes its rows as they become final, under a temporary name.
+    // A scanline OpenEXR file takes its rows as they become final, into a file without a name.
+    std::unique_ptr<UnnamedFile> unnamed;
     std::unique_ptr<ExrScanlineWriter> stream;
-    std::string streamPath;
 };
 
 // The image's size, channels and attributes: what the file records besides its pixels.
@@ -257,11 +258,10 @@ void convertRows(ImageFile &file, const Film &film, const Options &options,
     file.rowsConverted = std::max(file.rowsConverted, r1);
 }
 
-// A streamed file that cannot be written: its temporary file goes, the display's error is thrown.
+// A streamed file that cannot be written: it goes (it has no name), the display's error is thrown.
 [[noreturn]] void fail(ImageFile &file, const std::string &why) {
-    std::error_code ec;
     file.stream.reset();
-    if (!file.streamPath.empty()) std::filesystem::remove(file.streamPath, ec);
+    file.unnamed.reset();
     throw RibError(file.display.where,
                    "cannot write display \"" + file.display.name + "\": " + why);
 }
@@ -377,35 +377,26 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         files_->files.push_back(std::move(file));
     }
     if (!stream) return;
-    ImageFile *opening = nullptr;
-    try {
-        for (ImageFile &file : files_->files) {
-            if (file.deep || file.format != "openexr") continue;
-            opening = &file;
-            file.streamPath = file.display.name + ".penumbra-tmp";
-            // The other buckets go on while one thread writes: it compresses alone.
-            file.stream = std::make_unique<ExrScanlineWriter>(file.streamPath, file.image, 0);
+    for (ImageFile &file : files_->files) {
+        if (file.deep || file.format != "openexr") continue;
+        // Where the file system makes no unnamed file, the image is written whole at the end.
+        file.unnamed = std::make_unique<UnnamedFile>(file.display.name);
+        if (!file.unnamed->valid()) {
+            file.unnamed.reset();
+            continue;
         }
-    } catch (const std::exception &e) {
-        std::error_code ec;
-        for (ImageFile &file : files_->files)
-            if (file.stream && &file != opening) {
-                file.stream.reset();
-                std::filesystem::remove(file.streamPath, ec);
-            }
-        fail(*opening, e.what());
+        try {
+            // The other buckets go on while one thread writes: it compresses alone.
+            file.stream = std::make_unique<ExrScanlineWriter>(file.display.name, file.image, 0,
+                                                              file.unnamed->fd());
+        } catch (const std::exception &e) {
+            fail(file, e.what());
+        }
     }
 }
 
-DisplayWriter::~DisplayWriter() {
-    // An unfinished frame leaves no file under its display's name, nor a temporary one.
-    std::error_code ec;
-    for (ImageFile &file : files_->files)
-        if (file.stream) {
-            file.stream.reset();
-            std::filesystem::remove(file.streamPath, ec);
-        }
-}
+// (An unfinished file has no name: closing it leaves nothing.)
+DisplayWriter::~DisplayWriter() = default;
 
 void DisplayWriter::rowsFinal(int y0, int y1) {
     {
@@ -465,13 +456,13 @@ void DisplayWriter::finish() {
         }
         try {
             file.stream->writeRows(file.image.height - start);
-            file.stream.reset();  // closes the file
+            file.stream->close();
         } catch (const std::exception &e) {
             fail(file, e.what());
         }
-        std::error_code ec;
-        std::filesystem::rename(file.streamPath, d.name, ec);
-        if (ec) fail(file, ec.message());
+        file.stream.reset();
+        if (std::string why = file.unnamed->nameAs(d.name); !why.empty()) fail(file, why);
+        file.unnamed.reset();
     }
 }
 

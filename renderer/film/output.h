@@ -48,8 +48,8 @@ void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
 // The same files, written while the frame renders where they can be: streamed, a scanline
 // OpenEXR file takes each run of rows once they are final, while other buckets still render (so
 // compressing it costs the frame no serial time); other files are written whole by finish().
-// Streamed files are written under a temporary name and renamed by finish(): a frame that stops
-// (an error, a failed display) leaves none under the display's name, and no temporary file.
+// Streamed files have no name until finish() gives them theirs (UnnamedFile): a frame that stops
+// (an error, a failed display, a kill) leaves no file behind.
 class DisplayWriter {
   public:
     DisplayWriter(const std::vector<DisplaySpec> &displays, const Film &film,

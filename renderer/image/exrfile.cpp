@@ -4,6 +4,7 @@
 #include <OpenEXR/ImfFloatAttribute.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
 #include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfMatrixAttribute.h>
@@ -16,9 +17,14 @@
 #include <Imath/half.h>
 #include <tbb/global_control.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <stdexcept>
 
 namespace penumbra {
 
@@ -79,16 +85,60 @@ Imath::M44f matrixOf(const std::vector<float> &v) {
 
 }  // namespace
 
+// OpenEXR's output stream into a file descriptor the caller owns, through a buffer: the header's
+// attributes and each chunk's own header are small writes.
+class FdStream : public Imf::OStream {
+  public:
+    FdStream(int fd, const std::string &name) : Imf::OStream(name.c_str()), fd_(fd) {}
+    void write(const char c[], int n) override {
+        if (buffer_.size() + size_t(n) > Capacity) flush();
+        if (size_t(n) > Capacity) {
+            put(c, size_t(n), pos_);
+            pos_ += uint64_t(n), start_ = pos_;
+            return;
+        }
+        buffer_.insert(buffer_.end(), c, c + n);
+        pos_ += uint64_t(n);
+    }
+    uint64_t tellp() override { return pos_; }
+    void seekp(uint64_t pos) override {
+        flush();
+        pos_ = start_ = pos;
+    }
+    void flush() {
+        if (!buffer_.empty()) put(buffer_.data(), buffer_.size(), start_);
+        buffer_.clear();
+        start_ = pos_;
+    }
+
+  private:
+    void put(const char *p, size_t n, uint64_t at) {
+        while (n > 0) {
+            ssize_t k = ::pwrite(fd_, p, n, off_t(at));
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0)
+                throw std::runtime_error(std::string(fileName()) + ": " +
+                                         std::strerror(k < 0 ? errno : ENOSPC));
+            p += k, n -= size_t(k), at += uint64_t(k);
+        }
+    }
+    static constexpr size_t Capacity = 1 << 16;
+    int fd_;
+    std::vector<char> buffer_;
+    uint64_t pos_ = 0, start_ = 0;  // where the next byte goes; where the buffer's first does
+};
+
 struct ExrScanlineWriter::File {
     const Image &image;
     Imf::Header header;
     Imf::FrameBuffer frame;
     // OpenEXR writes a channel from a slice of its own type: half channels get their own.
     std::vector<std::vector<half>> halves;
+    std::unique_ptr<FdStream> stream;  // (outlives `out`, which writes into it)
     std::unique_ptr<Imf::OutputFile> out;
     int rows = 0;
 
-    File(const std::string &path, const Image &image, int threads) : image(image) {
+    File(const std::string &path, const Image &image, int threads, int fd) : image(image) {
         int w = image.width, h = image.height, nch = image.channelCount();
         int fw = image.fullWidth ? image.fullWidth : w,
             fh = image.fullHeight ? image.fullHeight : h;
@@ -130,7 +180,12 @@ struct ExrScanlineWriter::File {
                 header.insert(exrName(name), Imf::FloatAttribute(value[0]));
         }
         if (threads > 0 && Imf::globalThreadCount() != threads) Imf::setGlobalThreadCount(threads);
-        out = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
+        if (fd >= 0) {
+            stream = std::make_unique<FdStream>(fd, path);
+            out = std::make_unique<Imf::OutputFile>(*stream, header, threads);
+        } else {
+            out = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
+        }
         out->setFrameBuffer(frame);
     }
 
@@ -145,13 +200,18 @@ struct ExrScanlineWriter::File {
     }
 };
 
-ExrScanlineWriter::ExrScanlineWriter(const std::string &path, const Image &image, int threads)
-    : file_(std::make_unique<File>(path, image, threads)) {}
+ExrScanlineWriter::ExrScanlineWriter(const std::string &path, const Image &image, int threads,
+                                     int fd)
+    : file_(std::make_unique<File>(path, image, threads, fd)) {}
 ExrScanlineWriter::~ExrScanlineWriter() = default;
 void ExrScanlineWriter::writeRows(int count) {
     if (count > 0) file_->writeRows(std::min(count, file_->image.height - file_->rows));
 }
 int ExrScanlineWriter::rowsWritten() const { return file_->rows; }
+void ExrScanlineWriter::close() {
+    file_->out.reset();
+    if (file_->stream) file_->stream->flush();
+}
 
 std::string writeExr(const std::string &path, const Image &image) {
     try {
@@ -161,6 +221,7 @@ std::string writeExr(const std::string &path, const Image &image) {
             int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
         ExrScanlineWriter out(path, image, threads > 1 ? threads : 0);
         out.writeRows(image.height);
+        out.close();
         return "";
     } catch (const std::exception &e) {
         return e.what();

@@ -18,11 +18,15 @@ std::string writeExr(const std::string &path, const Image &image);
 class ExrScanlineWriter {
   public:
     // `threads`: OpenEXR's threads compressing chunks; 0, the calling thread compresses them.
-    ExrScanlineWriter(const std::string &path, const Image &image, int threads);
+    // With `fd` (an open file the caller keeps, such as an UnnamedFile's), the file goes there
+    // and `path` only names it in errors.
+    ExrScanlineWriter(const std::string &path, const Image &image, int threads, int fd = -1);
     ~ExrScanlineWriter();
     // Writes the next `count` rows of image.pixels (rows of the data window, from its top).
     void writeRows(int count);
     int rowsWritten() const;
+    // Writes what OpenEXR holds back (the chunks' offsets) and closes the file.
+    void close();
 
   private:
     struct File;

@@ -24,7 +24,7 @@ std::string formatOf(const std::string &path, const std::string &format) {
 
 std::string writeImageFile(const std::string &path, const std::string &format, const Image &image) {
     std::string kind = formatOf(path, format);
-    std::string tmp = path + ".penumbra-tmp";
+    std::string tmp = temporaryPath(path);
     std::string error;
     if (kind == "openexr" && !image.deep())
         error = writeExr(tmp, image);

@@ -8,6 +8,9 @@
 
 namespace penumbra {
 
+// Where an image is written before it is renamed to `path`.
+inline std::string temporaryPath(const std::string &path) { return path + ".penumbra-tmp"; }
+
 // Writes `image` to `path` as `format` ("openexr", "png", "tiff"; "" for the extension's):
 // "" or why not. Never leaves a half-written file under `path`: it is written beside it first.
 std::string writeImageFile(const std::string &path, const std::string &format, const Image &image);
