@@ -233,7 +233,8 @@ TEST_CASE("parser number arrays hold the lexer's numbers and lines, across chunk
         int differ = 0;
         for (size_t i = 0; i < got.size(); ++i)
             differ += got[i].size() != want[i].size() ||
-                      std::memcmp(got[i].data(), want[i].data(), got[i].size() * sizeof(double));
+                      (!got[i].empty() && std::memcmp(got[i].data(), want[i].data(),
+                                                      got[i].size() * sizeof(double)) != 0);
         CHECK(differ == 0);
     }
     // An array mixing kinds fails at the line of the first string after its numbers.

@@ -267,9 +267,9 @@ struct ReadBack {
     int x = 0, y = 0, width = 0, height = 0;
     bool operator==(const ReadBack &o) const {
         return channels == o.channels && formats == o.formats && x == o.x && y == o.y &&
-               width == o.width && height == o.height &&
-               std::memcmp(pixels.data(), o.pixels.data(), pixels.size() * sizeof(float)) == 0 &&
-               pixels.size() == o.pixels.size();
+               width == o.width && height == o.height && pixels.size() == o.pixels.size() &&
+               (pixels.empty() ||
+                std::memcmp(pixels.data(), o.pixels.data(), pixels.size() * sizeof(float)) == 0);
     }
 };
 
