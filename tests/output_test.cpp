@@ -334,6 +334,12 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     CHECK(readBack(bands[0].name) == streamed);
     CHECK(readBack(bands[2].name) == readBack(whole[2].name));
     CHECK(!fs::exists(bands[0].name + ".penumbra-tmp"));
+    // The ray-traced hider's tiles stream their rows the same way.
+    settings.hider = HiderKind::RayTrace;
+    FrameResult traced = renderFrame(*scenes[0], settings, quiet);
+    const std::vector<DisplaySpec> tracedWhole = displaysTo("traced");
+    writeDisplays(tracedWhole, *traced.film, options, meta, quiet);
+    CHECK(readBack(tracedWhole[0].name) == readBack(rendered));
     CHECK(fs::status(bands[0].name).permissions() == fs::status(whole[0].name).permissions());
 
     // While the frame renders its file has no name, so a render that stops or is killed before
