@@ -207,7 +207,6 @@ ExrScanlineWriter::~ExrScanlineWriter() = default;
 void ExrScanlineWriter::writeRows(int count) {
     if (count > 0) file_->writeRows(std::min(count, file_->image.height - file_->rows));
 }
-int ExrScanlineWriter::rowsWritten() const { return file_->rows; }
 void ExrScanlineWriter::close() {
     file_->out.reset();
     if (file_->stream) file_->stream->flush();

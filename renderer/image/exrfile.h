@@ -24,7 +24,6 @@ class ExrScanlineWriter {
     ~ExrScanlineWriter();
     // Writes the next `count` rows of image.pixels (rows of the data window, from its top).
     void writeRows(int count);
-    int rowsWritten() const;
     // Writes what OpenEXR holds back (the chunks' offsets) and closes the file.
     void close();
 

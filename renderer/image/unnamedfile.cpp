@@ -1,13 +1,14 @@
 #include "renderer/image/unnamedfile.h"
 
 #include <fcntl.h>
+#include <sys/sendfile.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <vector>
 
 #include "renderer/image/imagefile.h"
 
@@ -33,27 +34,17 @@ std::string UnnamedFile::nameAs(const std::string &path) {
         ::linkat(fd_, "", AT_FDCWD, tmp.c_str(), AT_EMPTY_PATH) != 0) {
         int out = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
         if (out < 0) return std::strerror(errno);
-        std::vector<char> buffer(1 << 16);
-        bool failed = false;
-        for (off_t at = 0;;) {
-            ssize_t n = ::pread(fd_, buffer.data(), buffer.size(), at);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) {
-                failed = n < 0;
-                break;
-            }
-            for (ssize_t done = 0; done < n && !failed;) {
-                ssize_t k = ::write(out, buffer.data() + done, size_t(n - done));
-                if (k < 0 && errno != EINTR) failed = true;
-                if (k > 0) done += k;
-            }
-            at += n;
-            if (failed) break;
+        struct stat st;
+        int error = ::fstat(fd_, &st) == 0 ? 0 : errno;
+        for (off_t at = 0; error == 0 && at < st.st_size;) {
+            ssize_t k = ::sendfile(out, fd_, &at, size_t(st.st_size - at));
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0) error = k < 0 ? errno : EIO;  // (0: the file ended before its size)
         }
-        const int error = errno;
-        if (::close(out) != 0 || failed) {
+        if (::close(out) != 0 && error == 0) error = errno;
+        if (error != 0) {
             ::unlink(tmp.c_str());
-            return std::strerror(failed ? error : errno);
+            return std::strerror(error);
         }
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0) {
