@@ -171,18 +171,20 @@ struct ImageFile {
     PixelRect rect;
     Image image;
     int rowsConverted = 0;  // image rows filled from the film so far
+    int bandStart = 0;      // the first image row that image.pixels holds
     // A scanline OpenEXR file takes its rows as they become final, into a file without a name.
     std::unique_ptr<UnnamedFile> unnamed;
     std::unique_ptr<ExrScanlineWriter> stream;
 };
 
-// The image's size, channels and attributes: what the file records besides its pixels.
+// The image's size, channels and attributes: what the file records besides its pixels (which a
+// streamed file holds only a band of at a time).
 void describeImage(ImageFile &file, const Film &film, const Options &options,
                    const FrameMetadata &meta) {
     PixelRect rect{0, 0, film.width(), film.height()};
     if (file.format == "openexr" && !meta.crop.empty()) rect = meta.crop;
     file.rect = rect;
-    int nch = int(file.channels.size()), w = rect.width(), h = rect.height();
+    int w = rect.width(), h = rect.height();
     Image &image = file.image;
     image.width = w, image.height = h;
     image.x = rect.x0, image.y = rect.y0;
@@ -213,11 +215,11 @@ void describeImage(ImageFile &file, const Film &film, const Options &options,
           << options.shutterClose << ", seed " << meta.seed << ", hider " << meta.hider;
     if (!meta.fingerprint.empty()) about << ", fingerprint " << meta.fingerprint;
     attr.text["ImageDescription"] = about.str();
-    image.pixels.resize(size_t(w) * h * nch);
 }
 
 // Image rows [r0, r1) from the film: exposure, quantization and dither, each pixel on its own.
 // In parallel, or on this thread alone (a bucket thread streaming rows: the others render).
+// Into the image's band of pixels from row file.bandStart.
 void convertRows(ImageFile &file, const Film &film, const Options &options,
                  const FrameMetadata &meta, int r0, int r1, bool parallel) {
     const int nch = int(file.channels.size()), w = file.rect.width();
@@ -247,7 +249,7 @@ void convertRows(ImageFile &file, const Film &film, const Options &options,
                     else if (ch.type == PixelType::UInt16)
                         v /= 65535.0f;
                 }
-                pixels[(size_t(y) * w + x) * nch + c] = v;
+                pixels[(size_t(y - file.bandStart) * w + x) * nch + c] = v;
             }
         }
     };
@@ -264,6 +266,20 @@ void convertRows(ImageFile &file, const Film &film, const Options &options,
     file.unnamed.reset();
     throw RibError(file.display.where,
                    "cannot write display \"" + file.display.name + "\": " + why);
+}
+
+// The next band of a streamed file, rows [rowsConverted, end): converted and written.
+void streamRows(ImageFile &file, const Film &film, const Options &options,
+                const FrameMetadata &meta, int end, bool parallel) {
+    const int start = file.rowsConverted;
+    file.bandStart = start;
+    file.image.pixels.resize(size_t(end - start) * size_t(file.image.width) * file.channels.size());
+    convertRows(file, film, options, meta, start, end, parallel);
+    try {
+        file.stream->writeRows(file.image.pixels.data(), end - start);
+    } catch (const std::exception &e) {
+        fail(file, e.what());
+    }
 }
 
 // An OpenEXR deep image of every sample each pixel saw, front to back. A pixel's samples lie
@@ -376,9 +392,8 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         describeImage(file, film, options, meta);
         files_->files.push_back(std::move(file));
     }
-    if (!stream) return;
     for (ImageFile &file : files_->files) {
-        if (file.deep || file.format != "openexr") continue;
+        if (!stream || file.deep || file.format != "openexr") continue;
         // Where the file system makes no unnamed file, the image is written whole at the end.
         file.unnamed = std::make_unique<UnnamedFile>(file.display.name);
         if (!file.unnamed->valid()) {
@@ -393,6 +408,11 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
             fail(file, e.what());
         }
     }
+    // A file written whole holds all its rows; a streamed one, each band as it goes.
+    for (ImageFile &file : files_->files)
+        if (!file.deep && !file.stream)
+            file.image.pixels.resize(size_t(file.image.width) * size_t(file.image.height) *
+                                     file.channels.size());
 }
 
 // (An unfinished file has no name: closing it leaves nothing.)
@@ -424,15 +444,7 @@ void DisplayWriter::rowsFinal(int y0, int y1) {
                     return;
                 }
             }
-            for (auto [file, end] : runs) {
-                const int start = file->rowsConverted;
-                convertRows(*file, film_, options_, meta_, start, end, false);
-                try {
-                    file->stream->writeRows(end - start);
-                } catch (const std::exception &e) {
-                    fail(*file, e.what());
-                }
-            }
+            for (auto [file, end] : runs) streamRows(*file, film_, options_, meta_, end, false);
         }
     } catch (...) {
         std::lock_guard lock(mutex_);
@@ -448,14 +460,14 @@ void DisplayWriter::finish() {
             writeDeepImage(d.name, d.compression, film_, options_, meta_, d.where);
             continue;
         }
-        const int start = file.rowsConverted;
-        convertRows(file, film_, options_, meta_, start, file.image.height, true);
         if (!file.stream) {
+            convertRows(file, film_, options_, meta_, file.rowsConverted, file.image.height, true);
             write(d.name, file.format, file.image, d.where);
             continue;
         }
+        if (file.rowsConverted < file.image.height)
+            streamRows(file, film_, options_, meta_, file.image.height, true);
         try {
-            file.stream->writeRows(file.image.height - start);
             file.stream->close();
         } catch (const std::exception &e) {
             fail(file, e.what());

@@ -131,8 +131,8 @@ class FdStream : public Imf::OStream {
 struct ExrScanlineWriter::File {
     const Image &image;
     Imf::Header header;
-    Imf::FrameBuffer frame;
-    // OpenEXR writes a channel from a slice of its own type: half channels get their own.
+    // OpenEXR writes a channel from a slice of its own type: half channels get a band of their
+    // own.
     std::vector<std::vector<half>> halves;
     std::unique_ptr<FdStream> stream;  // (outlives `out`, which writes into it)
     std::unique_ptr<Imf::OutputFile> out;
@@ -152,20 +152,10 @@ struct ExrScanlineWriter::File {
         header.zipCompressionLevel() = method.zipLevel;
         halves.resize(size_t(nch));
         for (int c = 0; c < nch; ++c) {
-            const std::string &name = image.channels[size_t(c)];
             // OpenEXR holds half, float and uint: quantized channels become half, as in OIIO.
-            if (image.types[size_t(c)] == PixelType::Float) {
-                header.channels().insert(name, Imf::Channel(Imf::FLOAT));
-                frame.insert(name, Imf::Slice::Make(Imf::FLOAT, image.pixels.data() + c, data,
-                                                    sizeof(float) * size_t(nch),
-                                                    sizeof(float) * size_t(nch) * size_t(w)));
-                continue;
-            }
-            std::vector<half> &hv = halves[size_t(c)];
-            hv.resize(size_t(w) * size_t(h));
-            header.channels().insert(name, Imf::Channel(Imf::HALF));
-            frame.insert(name, Imf::Slice::Make(Imf::HALF, hv.data(), data, sizeof(half),
-                                                sizeof(half) * size_t(w)));
+            bool full = image.types[size_t(c)] == PixelType::Float;
+            header.channels().insert(image.channels[size_t(c)],
+                                     Imf::Channel(full ? Imf::FLOAT : Imf::HALF));
         }
         for (const auto &[name, value] : image.attributes.text)
             if (name != "compression") header.insert(exrName(name), Imf::StringAttribute(value));
@@ -186,15 +176,28 @@ struct ExrScanlineWriter::File {
         } else {
             out = std::make_unique<Imf::OutputFile>(path.c_str(), header, threads);
         }
-        out->setFrameBuffer(frame);
     }
 
-    void writeRows(int count) {
+    void writeRows(const float *band, int count) {
         const size_t w = size_t(image.width), nch = size_t(image.channelCount());
-        const size_t first = size_t(rows) * w, last = size_t(rows + count) * w;
-        for (size_t c = 0; c < nch; ++c)
-            for (size_t i = first; !halves[c].empty() && i < last; ++i)
-                halves[c][i] = half(image.pixels[i * nch + c]);
+        // The band's rows of the data window: its slices start where OpenEXR expects row `rows`.
+        Imath::Box2i window(Imath::V2i(image.x, image.y + rows),
+                            Imath::V2i(image.x + image.width - 1, image.y + rows + count - 1));
+        Imf::FrameBuffer frame;
+        for (size_t c = 0; c < nch; ++c) {
+            const std::string &name = image.channels[c];
+            if (image.types[c] == PixelType::Float) {
+                frame.insert(name, Imf::Slice::Make(Imf::FLOAT, band + c, window,
+                                                    sizeof(float) * nch, sizeof(float) * nch * w));
+                continue;
+            }
+            std::vector<half> &hv = halves[c];
+            hv.resize(w * size_t(count));
+            for (size_t i = 0; i < hv.size(); ++i) hv[i] = half(band[i * nch + c]);
+            frame.insert(name, Imf::Slice::Make(Imf::HALF, hv.data(), window, sizeof(half),
+                                                sizeof(half) * w));
+        }
+        out->setFrameBuffer(frame);
         out->writePixels(count);
         rows += count;
     }
@@ -204,8 +207,9 @@ ExrScanlineWriter::ExrScanlineWriter(const std::string &path, const Image &image
                                      int fd)
     : file_(std::make_unique<File>(path, image, threads, fd)) {}
 ExrScanlineWriter::~ExrScanlineWriter() = default;
-void ExrScanlineWriter::writeRows(int count) {
-    if (count > 0) file_->writeRows(std::min(count, file_->image.height - file_->rows));
+void ExrScanlineWriter::writeRows(const float *band, int count) {
+    count = std::min(count, file_->image.height - file_->rows);
+    if (count > 0) file_->writeRows(band, count);
 }
 void ExrScanlineWriter::close() {
     file_->out.reset();
@@ -219,7 +223,7 @@ std::string writeExr(const std::string &path, const Image &image) {
         int threads =
             int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
         ExrScanlineWriter out(path, image, threads > 1 ? threads : 0);
-        out.writeRows(image.height);
+        out.writeRows(image.pixels.data(), image.height);
         out.close();
         return "";
     } catch (const std::exception &e) {

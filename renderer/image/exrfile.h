@@ -13,8 +13,9 @@ namespace penumbra {
 // as worldToCamera, ImageDescription as comments), as OIIO would: "" or why not.
 std::string writeExr(const std::string &path, const Image &image);
 
-// The same file written a band of rows at a time, top to bottom, from an image whose pixels are
-// filled as it goes (a frame's rows, as its buckets finish). Throws what OpenEXR throws.
+// The same file written a band of rows at a time, top to bottom (a frame's rows, as its buckets
+// finish): `image` gives the size, channels and attributes; its pixels are not read, so a
+// streamed frame needs no image of its whole. Throws what OpenEXR throws.
 class ExrScanlineWriter {
   public:
     // `threads`: OpenEXR's threads compressing chunks; 0, the calling thread compresses them.
@@ -22,8 +23,9 @@ class ExrScanlineWriter {
     // and `path` only names it in errors.
     ExrScanlineWriter(const std::string &path, const Image &image, int threads, int fd = -1);
     ~ExrScanlineWriter();
-    // Writes the next `count` rows of image.pixels (rows of the data window, from its top).
-    void writeRows(int count);
+    // Writes the next `count` rows of the data window (from its top) from `band`: those rows'
+    // pixels, interleaved as in Image::pixels.
+    void writeRows(const float *band, int count);
     // Writes what OpenEXR holds back (the chunks' offsets) and closes the file.
     void close();
 
