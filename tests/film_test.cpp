@@ -161,3 +161,51 @@ TEST_CASE("a bucket's samples splat to the bit as one sample at a time would, fo
             }
     }
 }
+
+TEST_CASE("a film leaves the pixels its buckets fill to them, and starts the others empty") {
+    // An output variable, so every float of a pixel is checked; buckets cover the filled rect.
+    ChannelLayout layout;
+    layout.aovs.push_back({"v", 2, 0});
+    layout.aovFloats = 2;
+    const PixelRect filled{3, 2, 9, 7};
+    Film film(11, 9, PixelFilterSpec{"box", 1, 1}, layout, filled);
+    auto inside = [&](int x, int y) {
+        return x >= filled.x0 && x < filled.x1 && y >= filled.y0 && y < filled.y1;
+    };
+    for (int y = 0; y < 9; ++y)
+        for (int x = 0; x < 11; ++x) {
+            if (inside(x, y)) continue;
+            const float *p = film.pixel(x, y);
+            INFO(x << " " << y);
+            CHECK((p[0] == 0 && p[1] == 0 && p[2] == 0 && p[3] == 0 && p[5] == 0 && p[6] == 0));
+            CHECK(std::isinf(p[4]));
+        }
+    // Two buckets of the filled rect, one sample per pixel (the box filter reaches its own pixel
+    // only), half of them empty: addSamples sets every float of every pixel it is given.
+    for (const PixelRect &bucket : {PixelRect{3, 2, 9, 4}, PixelRect{3, 4, 9, 7}}) {
+        SampleSet S;
+        SampleResults R;
+        R.reset(size_t(bucket.width()) * bucket.height(), 2);
+        size_t s = 0;
+        for (int y = bucket.y0; y < bucket.y1; ++y)
+            for (int x = bucket.x0; x < bucket.x1; ++x, ++s) {
+                S.x.push_back(float(x) + 0.5f), S.y.push_back(float(y) + 0.5f);
+                const bool hit = (x + y) % 2 == 0;
+                for (int c = 0; c < 3; ++c) R.color[3 * s + size_t(c)] = hit ? 0.5f : 0;
+                R.alpha[s] = hit ? 1 : 0;
+                R.depth[s] = hit ? 2 : Infinity;
+                R.values[2 * s] = R.values[2 * s + 1] = hit ? 3 : 0;
+            }
+        film.addSamples(S, R, bucket);
+    }
+    for (int y = filled.y0; y < filled.y1; ++y)
+        for (int x = filled.x0; x < filled.x1; ++x) {
+            const float *p = film.pixel(x, y);
+            const bool hit = (x + y) % 2 == 0;
+            INFO(x << " " << y);
+            CHECK(p[0] == (hit ? 0.5f : 0));
+            CHECK(p[3] == (hit ? 1 : 0));
+            CHECK((hit ? p[4] == 2 : std::isinf(p[4])));
+            CHECK(p[6] == (hit ? 3 : 0));
+        }
+}

@@ -1,6 +1,5 @@
 #include "renderer/film/film.h"
 
-#include <tbb/parallel_for.h>
 #include <xsimd/xsimd.hpp>
 
 #include <algorithm>
@@ -26,17 +25,27 @@ FloatBatch factorsAt(const FilterTable::Factors &f, const FloatBatch &d) {
 
 }  // namespace
 
-Film::Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout)
+Film::Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout,
+           const PixelRect &filled)
     : xres_(xres), yres_(yres), filter_(filter), layout_(layout) {
-    // Rows cleared in parallel: the frame's pages are first touched by all its threads, not
-    // by the one that sets it up.
     const size_t F = size_t(floatsPerPixel()), row = size_t(xres) * F;
+    // (Not value-initialised: the buckets' pages are first touched by the bucket threads, and
+    // the frame's set-up, on one thread, does not clear what they will set.)
     data_.reset(new float[row * size_t(yres)]);
-    tbb::parallel_for(0, yres, [&](int y) {
+    auto clear = [&](int y, int x0, int x1) {
         float *p = data_.get() + size_t(y) * row;
-        std::fill(p, p + row, 0.0f);
-        for (int x = 0; x < xres; ++x) p[size_t(x) * F + 4] = Infinity;
-    });
+        std::fill(p + size_t(x0) * F, p + size_t(x1) * F, 0.0f);
+        for (int x = x0; x < x1; ++x) p[size_t(x) * F + 4] = Infinity;
+    };
+    const int fx0 = std::clamp(filled.x0, 0, xres), fx1 = std::clamp(filled.x1, fx0, xres);
+    for (int y = 0; y < yres; ++y) {
+        if (y < filled.y0 || y >= filled.y1 || fx0 >= fx1) {
+            clear(y, 0, xres);
+        } else {
+            clear(y, 0, fx0);
+            clear(y, fx1, xres);
+        }
+    }
 }
 
 PixelRect Film::sampleRect(const PixelRect &p) const {

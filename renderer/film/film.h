@@ -19,7 +19,10 @@ struct DeepSample {
 
 class Film {
   public:
-    Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout);
+    // The pixels of `filled` are left unset: the frame's buckets cover them, and addSamples sets
+    // every float of each pixel it is given. The others start empty (zero, depth infinite).
+    Film(int xres, int yres, const PixelFilterSpec &filter, const ChannelLayout &layout,
+         const PixelRect &filled = {});
     // Filters what the samples of one bucket saw into the pixels of `pixels`. With `weights`
     // (per sample), each sample's filter weight is scaled by it: adaptive sampling weighs a
     // sample by the inverse of its pixel's sample density, so the filter keeps its shape.
