@@ -288,7 +288,8 @@ ReadBack readBack(const std::string &path) {
 }  // namespace
 
 TEST_CASE("a streamed display is the file written whole, whatever order its rows finish in") {
-    // Layers (one in half), a crop window, exposure, and a PNG beside them that is not streamed.
+    // Layers (one in half), a crop window, exposure, and a PNG and a TIFF beside them (the full
+    // frame, the rows outside the crop window final from the start).
     const fs::path dir = outputDir();
     const std::string rendered = (dir / "stream.exr").string();
     const std::string rib = test::orthoHeader(40, 37, 2, "gaussian 2 2") + "Exposure 1.5 2.2\n" +
@@ -307,16 +308,18 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     CHECK(streamed.y == 2);  // the crop window's first row
 
     // The same film through the writer that writes whole files, and streamed again with its
-    // rows final in a shuffled order of bands; a PNG display comes along unstreamed.
+    // rows final in a shuffled order of bands; PNG and TIFF displays stream along.
     const Options &options = scenes[0]->options;
     FrameMetadata meta;
     meta.crop = PixelRect{4, 2, 36, 37};
     auto displaysTo = [&](const std::string &stem) {
         std::vector<DisplaySpec> d = options.displays;
         d[0].name = d[1].name = (dir / (stem + ".exr")).string();
-        DisplaySpec png = d[0];
+        DisplaySpec png = d[0], tiff = d[0];
         png.name = (dir / (stem + ".png")).string(), png.type = "png";
+        tiff.name = (dir / (stem + ".tif")).string(), tiff.type = "file";
         d.push_back(png);
+        d.push_back(tiff);
         return d;
     };
     const std::vector<DisplaySpec> whole = displaysTo("whole"), bands = displaysTo("bands");
@@ -332,7 +335,12 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     }
     CHECK(readBack(whole[0].name) == streamed);
     CHECK(readBack(bands[0].name) == streamed);
-    CHECK(readBack(bands[2].name) == readBack(whole[2].name));
+    for (size_t f : {size_t(2), size_t(3)}) {
+        INFO(bands[f].name);
+        CHECK(readBack(bands[f].name).pixels.size() == 40 * 37 * 4);
+        CHECK(readBack(bands[f].name) == readBack(whole[f].name));
+        CHECK(!fs::exists(bands[f].name + ".penumbra-tmp"));
+    }
     CHECK(!fs::exists(bands[0].name + ".penumbra-tmp"));
     // The ray-traced hider's tiles stream their rows the same way.
     settings.hider = HiderKind::RayTrace;
@@ -349,11 +357,15 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
     {
         DisplayWriter writer(stopped, *frame.film, options, meta, quiet, true);
         writer.rowsFinal(0, 20);
-        CHECK(!fs::exists(stopped[0].name));
-        CHECK(!fs::exists(stopped[0].name + ".penumbra-tmp"));
+        for (size_t f : {size_t(0), size_t(2), size_t(3)}) {
+            CHECK(!fs::exists(stopped[f].name));
+            CHECK(!fs::exists(stopped[f].name + ".penumbra-tmp"));
+        }
     }
-    CHECK(!fs::exists(stopped[0].name));
-    CHECK(!fs::exists(stopped[0].name + ".penumbra-tmp"));
+    for (size_t f : {size_t(0), size_t(2), size_t(3)}) {
+        CHECK(!fs::exists(stopped[f].name));
+        CHECK(!fs::exists(stopped[f].name + ".penumbra-tmp"));
+    }
     std::vector<DisplaySpec> nowhere = displaysTo("stopped");
     nowhere[0].name = nowhere[1].name = (dir / "no-such-folder" / "x.exr").string();
     nowhere[0].where = {"shot.rib", 7};

@@ -12,8 +12,8 @@
 
 #include <tbb/parallel_for.h>
 
-#include "renderer/image/exrfile.h"
 #include "renderer/image/imagefile.h"
+#include "renderer/image/scanlinewriter.h"
 #include "renderer/image/unnamedfile.h"
 #include "renderer/util/random.h"
 
@@ -172,9 +172,10 @@ struct ImageFile {
     Image image;
     int rowsConverted = 0;  // image rows filled from the film so far
     int bandStart = 0;      // the first image row that image.pixels holds
-    // A scanline OpenEXR file takes its rows as they become final, into a file without a name.
+    // An OpenEXR, PNG or TIFF file takes its rows as they become final, into a file without a
+    // name.
     std::unique_ptr<UnnamedFile> unnamed;
-    std::unique_ptr<ExrScanlineWriter> stream;
+    std::unique_ptr<ScanlineWriter> stream;
 };
 
 // The image's size, channels and attributes: what the file records besides its pixels (which a
@@ -392,8 +393,11 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         describeImage(file, film, options, meta);
         files_->files.push_back(std::move(file));
     }
+    const auto streams = [](const std::string &format) {
+        return format == "openexr" || format == "png" || format == "tiff";
+    };
     for (ImageFile &file : files_->files) {
-        if (!stream || file.deep || file.format != "openexr") continue;
+        if (!stream || file.deep || !streams(file.format)) continue;
         // Where the file system makes no unnamed file, the image is written whole at the end.
         file.unnamed = std::make_unique<UnnamedFile>(file.display.name);
         if (!file.unnamed->valid()) {
@@ -402,8 +406,8 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         }
         try {
             // The other buckets go on while one thread writes: it compresses alone.
-            file.stream = std::make_unique<ExrScanlineWriter>(file.display.name, file.image, 0,
-                                                              file.unnamed->fd());
+            file.stream =
+                openScanlineWriter(file.format, file.display.name, file.image, file.unnamed->fd());
         } catch (const std::exception &e) {
             fail(file, e.what());
         }

@@ -45,10 +45,10 @@ void checkDisplayWritable(const DisplaySpec &display);
 void writeDisplays(const std::vector<DisplaySpec> &displays, const Film &film,
                    const Options &options, const FrameMetadata &meta, Diagnostics &diagnostics);
 
-// The same files, written while the frame renders where they can be: streamed, a scanline
-// OpenEXR file takes each run of rows once they are final, while other buckets still render (so
-// compressing it costs the frame no serial time, and only a band of its pixels is held at a
-// time); other files are written whole by finish().
+// The same files, written while the frame renders where they can be: streamed, an OpenEXR, PNG
+// or TIFF file takes each run of rows once they are final (ScanlineWriter), while other buckets
+// still render (so compressing it costs the frame no serial time, and only a band of its pixels
+// is held at a time); deep files are written whole by finish().
 // Streamed files have no name until finish() gives them theirs (UnnamedFile): a frame that stops
 // (an error, a failed display, a kill) leaves no file behind.
 class DisplayWriter {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "renderer/image/image.h"
+#include "renderer/image/scanlinewriter.h"
 
 namespace penumbra {
 
@@ -13,26 +14,20 @@ namespace penumbra {
 // as worldToCamera, ImageDescription as comments), as OIIO would: "" or why not.
 std::string writeExr(const std::string &path, const Image &image);
 
-// The same file written a band of rows at a time, top to bottom (a frame's rows, as its buckets
-// finish): `image` gives the size, channels and attributes; its pixels are not read, so a
-// streamed frame needs no image of its whole. Throws what OpenEXR throws.
-class ExrScanlineWriter {
+// The same file written a band of rows at a time (ScanlineWriter). Throws what OpenEXR throws.
+class ExrScanlineWriter : public ScanlineWriter {
   public:
     // `threads`: OpenEXR's threads compressing chunks; 0, the calling thread compresses them.
-    // With `fd` (an open file the caller keeps, such as an UnnamedFile's), the file goes there
-    // and `path` only names it in errors.
     ExrScanlineWriter(const std::string &path, const Image &image, int threads, int fd = -1);
-    ~ExrScanlineWriter();
-    // Writes the next `count` rows of the data window (from its top) from `band`: those rows'
-    // pixels, interleaved as in Image::pixels.
-    void writeRows(const float *band, int count);
-    // Writes what OpenEXR holds back (the chunks' offsets) and closes the file.
-    void close();
+    ~ExrScanlineWriter() override;
+    void writeRows(const float *band, int count) override;
+    void close() override;
 
   private:
     struct File;
     std::unique_ptr<File> file_;
 };
+
 // Reads the header's attributes (under the same names) and the windows: "" or why not.
 std::string readExrHeader(const std::string &path, Image &image);
 // Whether the file starts as an OpenEXR file does.

@@ -1,32 +1,25 @@
 #include "renderer/image/pngfile.h"
 
 #include <png.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 namespace penumbra {
 
 namespace {
 
-// libpng reports errors by longjmp: only plain values live in the frame it jumps over.
-bool writeRows(FILE *file, int width, int height, int colorType, int depth, png_bytep const *rows,
-               png_text *text, int ntext, char *error, size_t errorSize) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    if (!png) {
-        std::snprintf(error, errorSize, "libpng cannot start");
-        return false;
-    }
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        std::snprintf(error, errorSize, "libpng failed to write it");
-        png_destroy_write_struct(&png, &info);
-        return false;
-    }
+// libpng reports errors by longjmp: only plain values live in the frames it jumps over, one
+// per step of a file (its header, a band of rows, its end).
+bool startPng(png_structp png, png_infop info, FILE *file, int width, int height, int colorType,
+              int depth, png_text *text, int ntext) {
+    if (setjmp(png_jmpbuf(png))) return false;
     png_init_io(png, file);
     // zlib level 3 with adaptive filters: half the time of the default 6, 13% larger files.
     png_set_compression_level(png, 3);
@@ -34,9 +27,18 @@ bool writeRows(FILE *file, int width, int height, int colorType, int depth, png_
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     if (ntext > 0) png_set_text(png, info, text, ntext);
     png_write_info(png, info);
-    png_write_image(png, const_cast<png_bytepp>(rows));
+    return true;
+}
+
+bool writePngRows(png_structp png, png_bytep first, size_t rowBytes, int count) {
+    if (setjmp(png_jmpbuf(png))) return false;
+    for (int y = 0; y < count; ++y) png_write_row(png, first + rowBytes * size_t(y));
+    return true;
+}
+
+bool endPng(png_structp png) {
+    if (setjmp(png_jmpbuf(png))) return false;
     png_write_end(png, nullptr);
-    png_destroy_write_struct(&png, &info);
     return true;
 }
 
@@ -95,36 +97,16 @@ std::string readPngHeader(const std::string &path, Image &image) {
     return "";
 }
 
-std::string writePng(const std::string &path, const Image &image) {
-    int w = image.width, h = image.height, nch = image.channelCount();
-    if (nch < 1 || nch > 4) return "PNG holds 1 to 4 channels, not " + std::to_string(nch);
-    bool wide = image.types[0] == PixelType::UInt16;
-    unsigned max = wide ? 65535u : 255u;
-    int alpha = image.channelIndex("A");
-    int colorType = nch == 1   ? PNG_COLOR_TYPE_GRAY
-                    : nch == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
-                    : nch == 3 ? PNG_COLOR_TYPE_RGB
-                               : PNG_COLOR_TYPE_RGB_ALPHA;
-    size_t rowBytes = size_t(w) * nch * (wide ? 2 : 1);
-    std::vector<png_byte> bytes(rowBytes * size_t(h));
-    std::vector<unsigned> v(static_cast<size_t>(nch));
-    for (size_t p = 0; p < size_t(w) * h; ++p) {
-        for (int c = 0; c < nch; ++c) v[size_t(c)] = quantizedCode(image.pixels[p * nch + c], max);
-        // PNG colour is not multiplied by alpha: divided back in integers, as OIIO does.
-        if (alpha >= 0 && v[size_t(alpha)])
-            for (int c = 0; c < nch; ++c)
-                if (c != alpha) v[size_t(c)] = std::min(max, v[size_t(c)] * max / v[size_t(alpha)]);
-        for (int c = 0; c < nch; ++c) {
-            if (wide) {  // PNG's 16-bit samples are big-endian
-                bytes[(p * nch + c) * 2] = png_byte(v[size_t(c)] >> 8);
-                bytes[(p * nch + c) * 2 + 1] = png_byte(v[size_t(c)] & 0xff);
-            } else {
-                bytes[p * nch + c] = png_byte(v[size_t(c)]);
-            }
-        }
-    }
-    std::vector<png_bytep> rows(static_cast<size_t>(h));
-    for (int y = 0; y < h; ++y) rows[size_t(y)] = bytes.data() + rowBytes * size_t(y);
+PngScanlineWriter::PngScanlineWriter(const std::string &path, const Image &image, int fd)
+    : width_(image.width), height_(image.height), channels_(image.channelCount()) {
+    if (channels_ < 1 || channels_ > 4)
+        throw std::runtime_error("PNG holds 1 to 4 channels, not " + std::to_string(channels_));
+    wide_ = image.types[0] == PixelType::UInt16;
+    alpha_ = image.channelIndex("A");
+    int colorType = channels_ == 1   ? PNG_COLOR_TYPE_GRAY
+                    : channels_ == 2 ? PNG_COLOR_TYPE_GRAY_ALPHA
+                    : channels_ == 3 ? PNG_COLOR_TYPE_RGB
+                                     : PNG_COLOR_TYPE_RGB_ALPHA;
     // Text attributes as text chunks; OIIO reads "Description" back as ImageDescription.
     std::vector<std::string> keys, values;
     for (const auto &[name, value] : image.attributes.text) {
@@ -139,14 +121,83 @@ std::string writePng(const std::string &path, const Image &image) {
         text[i].text = values[i].data();
         text[i].text_length = values[i].size();
     }
-    std::unique_ptr<FILE, int (*)(FILE *)> file(std::fopen(path.c_str(), "wb"), &std::fclose);
-    if (!file) return "cannot open it for writing";
-    char error[128] = {0};
-    if (!writeRows(file.get(), w, h, colorType, wide ? 16 : 8, rows.data(), text.data(),
-                   int(text.size()), error, sizeof error))
-        return error;
-    if (std::fflush(file.get()) != 0 || std::ferror(file.get())) return "the write failed";
-    return "";
+    // (A duplicate of `fd`: closing the FILE leaves the caller's descriptor open.)
+    int own = fd >= 0 ? ::dup(fd) : -1;
+    file_ = fd >= 0 ? (own >= 0 ? ::fdopen(own, "wb") : nullptr) : std::fopen(path.c_str(), "wb");
+    if (!file_) {
+        if (own >= 0) ::close(own);
+        throw std::runtime_error("cannot open it for writing");
+    }
+    png_ = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (png_) info_ = png_create_info_struct(png_);
+    if (!png_ || !info_) fail("libpng cannot start");
+    if (!startPng(png_, info_, file_, width_, height_, colorType, wide_ ? 16 : 8, text.data(),
+                  int(text.size())))
+        fail("libpng failed to write it");
+}
+
+PngScanlineWriter::~PngScanlineWriter() { release(); }
+
+void PngScanlineWriter::release() {
+    if (png_) png_destroy_write_struct(&png_, &info_);
+    png_ = nullptr, info_ = nullptr;
+    if (file_) std::fclose(file_);
+    file_ = nullptr;
+}
+
+void PngScanlineWriter::fail(const std::string &why) {
+    release();
+    throw std::runtime_error(why);
+}
+
+void PngScanlineWriter::writeRows(const float *band, int count) {
+    count = std::min(count, height_ - rows_);
+    if (count <= 0) return;
+    if (!png_) throw std::runtime_error("the file is closed");
+    const int nch = channels_;
+    const unsigned max = wide_ ? 65535u : 255u;
+    const size_t rowBytes = size_t(width_) * size_t(nch) * (wide_ ? 2 : 1);
+    bytes_.resize(rowBytes * size_t(count));
+    unsigned v[4];
+    for (size_t p = 0; p < size_t(width_) * size_t(count); ++p) {
+        for (int c = 0; c < nch; ++c) v[c] = quantizedCode(band[p * nch + c], max);
+        // PNG colour is not multiplied by alpha: divided back in integers, as OIIO does.
+        if (alpha_ >= 0 && v[alpha_])
+            for (int c = 0; c < nch; ++c)
+                if (c != alpha_) v[c] = std::min(max, v[c] * max / v[alpha_]);
+        for (int c = 0; c < nch; ++c) {
+            if (wide_) {  // PNG's 16-bit samples are big-endian
+                bytes_[(p * nch + c) * 2] = png_byte(v[c] >> 8);
+                bytes_[(p * nch + c) * 2 + 1] = png_byte(v[c] & 0xff);
+            } else {
+                bytes_[p * nch + c] = png_byte(v[c]);
+            }
+        }
+    }
+    if (!writePngRows(png_, bytes_.data(), rowBytes, count)) fail("libpng failed to write it");
+    rows_ += count;
+}
+
+void PngScanlineWriter::close() {
+    if (!png_) return;
+    if (!endPng(png_)) fail("libpng failed to write it");
+    png_destroy_write_struct(&png_, &info_);
+    png_ = nullptr, info_ = nullptr;
+    const bool failed = std::fflush(file_) != 0 || std::ferror(file_);
+    const bool closed = std::fclose(file_) == 0;
+    file_ = nullptr;
+    if (failed || !closed) throw std::runtime_error("the write failed");
+}
+
+std::string writePng(const std::string &path, const Image &image) {
+    try {
+        PngScanlineWriter out(path, image);
+        out.writeRows(image.pixels.data(), image.height);
+        out.close();
+        return "";
+    } catch (const std::exception &e) {
+        return e.what();
+    }
 }
 
 }  // namespace penumbra

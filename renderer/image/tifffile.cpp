@@ -8,7 +8,10 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 #include <vector>
+
+#include <unistd.h>
 
 namespace penumbra {
 
@@ -33,6 +36,7 @@ int keepError(TIFF *, void *why, const char *module, const char *fmt, va_list ap
 int ignoreWarning(TIFF *, void *, const char *, const char *, va_list) { return 1; }
 
 using TiffFile = std::unique_ptr<TIFF, void (*)(TIFF *)>;
+
 TiffFile openTiff(const std::string &path, const char *mode, std::string *why) {
     std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions *)> opts(TIFFOpenOptionsAlloc(),
                                                                        &TIFFOpenOptionsFree);
@@ -43,17 +47,32 @@ TiffFile openTiff(const std::string &path, const char *mode, std::string *why) {
 
 }  // namespace
 
-std::string writeTiff(const std::string &path, const Image &image) {
-    int w = image.width, h = image.height, nch = image.channelCount();
-    if (nch < 1 || w < 1 || h < 1) return "no pixels to write";
+TiffScanlineWriter::TiffScanlineWriter(const std::string &path, const Image &image, int fd)
+    : tif_(nullptr, &TIFFClose),
+      width_(image.width),
+      height_(image.height),
+      channels_(image.channelCount()) {
+    const int w = width_, h = height_, nch = channels_;
+    if (nch < 1 || w < 1 || h < 1) throw std::runtime_error("no pixels to write");
     // Half is stored as float, as OIIO's TIFF writer does.
-    PixelType type = image.types[0] == PixelType::Half ? PixelType::Float : image.types[0];
-    int bits = type == PixelType::UInt8 ? 8 : type == PixelType::Float ? 32 : 16;
-    bool isFloat = type == PixelType::Float;
-    std::string why;
-    TiffFile tif = openTiff(path, "w", &why);
-    if (!tif) return why.empty() ? "cannot open it for writing" : why;
-    TIFF *t = tif.get();
+    type_ = image.types[0] == PixelType::Half ? PixelType::Float : image.types[0];
+    int bits = type_ == PixelType::UInt8 ? 8 : type_ == PixelType::Float ? 32 : 16;
+    bool isFloat = type_ == PixelType::Float;
+    why_ = std::make_unique<std::string>();
+    if (fd >= 0) {
+        // (A duplicate of `fd`, which TIFFClose closes: the caller's stays open.)
+        int own = ::dup(fd);
+        std::unique_ptr<TIFFOpenOptions, void (*)(TIFFOpenOptions *)> opts(TIFFOpenOptionsAlloc(),
+                                                                           &TIFFOpenOptionsFree);
+        TIFFOpenOptionsSetErrorHandlerExtR(opts.get(), keepError, why_.get());
+        TIFFOpenOptionsSetWarningHandlerExtR(opts.get(), ignoreWarning, nullptr);
+        if (own >= 0) tif_.reset(TIFFFdOpenExt(own, path.c_str(), "w", opts.get()));
+        if (own >= 0 && !tif_) ::close(own);
+    } else {
+        tif_ = openTiff(path, "w", why_.get());
+    }
+    if (!tif_) throw std::runtime_error(why_->empty() ? "cannot open it for writing" : *why_);
+    TIFF *t = tif_.get();
     TIFFSetField(t, TIFFTAG_IMAGEWIDTH, uint32_t(w));
     TIFFSetField(t, TIFFTAG_IMAGELENGTH, uint32_t(h));
     TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, uint16_t(nch));
@@ -84,28 +103,51 @@ std::string writeTiff(const std::string &path, const Image &image) {
         TIFFSetField(t, TIFFTAG_PIXAR_MATRIX_WORLDTOCAMERA, m->data());
     if (const std::vector<float> *m = image.attributes.findFloats("worldtoscreen", 16))
         TIFFSetField(t, TIFFTAG_PIXAR_MATRIX_WORLDTOSCREEN, m->data());
+    row_.resize(size_t(w) * size_t(nch) * size_t(bits / 8));
+}
 
-    size_t rowValues = size_t(w) * size_t(nch);
-    std::vector<unsigned char> row(rowValues * size_t(bits / 8));
-    for (int y = 0; y < h; ++y) {
-        const float *in = image.pixels.data() + size_t(y) * rowValues;
+TiffScanlineWriter::~TiffScanlineWriter() = default;
+
+void TiffScanlineWriter::writeRows(const float *band, int count) {
+    count = std::min(count, height_ - rows_);
+    if (!tif_) throw std::runtime_error("the file is closed");
+    const size_t rowValues = size_t(width_) * size_t(channels_);
+    for (int y = 0; y < count; ++y) {
+        const float *in = band + size_t(y) * rowValues;
         for (size_t i = 0; i < rowValues; ++i) {
             float v = in[i];
-            if (type == PixelType::Float) {
-                std::memcpy(&row[4 * i], &v, 4);
+            if (type_ == PixelType::Float) {
+                std::memcpy(&row_[4 * i], &v, 4);
             } else {
-                auto q = uint16_t(quantizedCode(v, type == PixelType::UInt8 ? 255u : 65535u));
-                if (type == PixelType::UInt8)
-                    row[i] = uint8_t(q);
+                auto q = uint16_t(quantizedCode(v, type_ == PixelType::UInt8 ? 255u : 65535u));
+                if (type_ == PixelType::UInt8)
+                    row_[i] = uint8_t(q);
                 else
-                    std::memcpy(&row[2 * i], &q, 2);
+                    std::memcpy(&row_[2 * i], &q, 2);
             }
         }
-        if (TIFFWriteScanline(t, row.data(), uint32_t(y), 0) < 0)
-            return why.empty() ? "the write failed" : why;
+        if (TIFFWriteScanline(tif_.get(), row_.data(), uint32_t(rows_), 0) < 0)
+            throw std::runtime_error(why_->empty() ? "the write failed" : *why_);
+        ++rows_;
     }
-    if (!TIFFFlush(t)) return why.empty() ? "the write failed" : why;
-    return "";
+}
+
+void TiffScanlineWriter::close() {
+    if (!tif_) return;
+    const bool flushed = TIFFFlush(tif_.get());
+    tif_.reset();
+    if (!flushed) throw std::runtime_error(why_->empty() ? "the write failed" : *why_);
+}
+
+std::string writeTiff(const std::string &path, const Image &image) {
+    try {
+        TiffScanlineWriter out(path, image);
+        out.writeRows(image.pixels.data(), image.height);
+        out.close();
+        return "";
+    } catch (const std::exception &e) {
+        return e.what();
+    }
 }
 
 bool isTiffFile(const std::string &path) {
