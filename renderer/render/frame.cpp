@@ -131,6 +131,7 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
       textures(diagnostics_, texturePath(pass_.options), pass_.environments,
                pass_.options.textureMemoryKB / 1024),
       rays(rays_),
+      // (The buckets cover the crop window and set each of its pixels: it starts unset.)
       film(pass_.options.xres, pass_.options.yres, pass_.options.filter, layout, camera.crop) {
     for (const Primitive &p : scene.primitives) {
         const Attributes &a = *p.attributes;
