@@ -342,6 +342,19 @@ TEST_CASE("a streamed display is the file written whole, whatever order its rows
         CHECK(!fs::exists(bands[f].name + ".penumbra-tmp"));
     }
     CHECK(!fs::exists(bands[0].name + ".penumbra-tmp"));
+    // Streamed, a file holds the band it writes; written whole, its image (what --stats counts).
+    const uint64_t rowBytes = (32 * 7 + 40 * 4 + 40 * 4) * sizeof(float);  // EXR crop, PNG, TIFF
+    {
+        DisplayWriter writer(whole, *frame.film, options, meta, quiet, false);
+        CHECK(writer.peakBytes() == (32 * 35 * 7 + 2 * 40 * 37 * 4) * sizeof(float));
+    }
+    {
+        DisplayWriter writer(displaysTo("inorder"), *frame.film, options, meta, quiet, true);
+        for (int y = 0; y < 37; y += 5) writer.rowsFinal(y, y + 5);
+        writer.finish();
+        CHECK(writer.peakBytes() > 0);
+        CHECK(writer.peakBytes() <= 5 * rowBytes);
+    }
     // The ray-traced hider's tiles stream their rows the same way.
     settings.hider = HiderKind::RayTrace;
     FrameResult traced = renderFrame(*scenes[0], settings, quiet);

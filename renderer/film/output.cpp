@@ -15,6 +15,7 @@
 #include "renderer/image/imagefile.h"
 #include "renderer/image/scanlinewriter.h"
 #include "renderer/image/unnamedfile.h"
+#include "renderer/util/bytes.h"
 #include "renderer/util/random.h"
 
 namespace penumbra {
@@ -274,7 +275,9 @@ void streamRows(ImageFile &file, const Film &film, const Options &options,
                 const FrameMetadata &meta, int end, bool parallel) {
     const int start = file.rowsConverted;
     file.bandStart = start;
-    file.image.pixels.resize(size_t(end - start) * size_t(file.image.width) * file.channels.size());
+    const size_t values = size_t(end - start) * size_t(file.image.width) * file.channels.size();
+    file.image.pixels.reserve(values);  // (exactly the largest band, not a vector's growth)
+    file.image.pixels.resize(values);
     convertRows(file, film, options, meta, start, end, parallel);
     try {
         file.stream->writeRows(file.image.pixels.data(), end - start);
@@ -417,6 +420,13 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         if (!file.deep && !file.stream)
             file.image.pixels.resize(size_t(file.image.width) * size_t(file.image.height) *
                                      file.channels.size());
+    measure();
+}
+
+void DisplayWriter::measure() {
+    uint64_t bytes = 0;
+    for (const ImageFile &file : files_->files) bytes += heapBytes(file.image.pixels);
+    peakBytes_ = std::max(peakBytes_, bytes);
 }
 
 // (An unfinished file has no name: closing it leaves nothing.)
@@ -449,6 +459,7 @@ void DisplayWriter::rowsFinal(int y0, int y1) {
                 }
             }
             for (auto [file, end] : runs) streamRows(*file, film_, options_, meta_, end, false);
+            measure();
         }
     } catch (...) {
         std::lock_guard lock(mutex_);
@@ -471,6 +482,7 @@ void DisplayWriter::finish() {
         }
         if (file.rowsConverted < file.image.height)
             streamRows(file, film_, options_, meta_, file.image.height, true);
+        measure();
         try {
             file.stream->close();
         } catch (const std::exception &e) {

@@ -2,6 +2,7 @@
 // OpenEXR (renderer/image), and depth files (zfile, shadow) with their camera matrices.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -62,6 +63,9 @@ class DisplayWriter {
     void rowsFinal(int y0, int y1);
     // Writes what is left of every file (all rows final) and puts it in place.
     void finish();
+    // The most bytes of pixels its files held at once (a streamed file holds a band; a file
+    // written whole, its image).
+    uint64_t peakBytes() const { return peakBytes_; }
 
   private:
     struct Files;
@@ -72,6 +76,8 @@ class DisplayWriter {
     std::mutex mutex_;
     std::vector<char> rowFinal_;
     bool writing_ = false, failed_ = false;
+    uint64_t peakBytes_ = 0;  // (changed only by the one thread writing)
+    void measure();
 };
 
 }  // namespace penumbra

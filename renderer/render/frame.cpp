@@ -353,6 +353,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     // What the displays have not taken yet.
     auto t0 = Clock::now();
     if (writer) writer->finish();
+    if (writer) stats.memory.displays = writer->peakBytes();
     auto end = Clock::now();
     stats.output = seconds(t0, end);
     TimedCount counted = filtered.sum();

@@ -137,7 +137,7 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
           << ", \"film\": " << m.film << ", \"samples\": " << m.samples
           << ", \"hiders\": " << m.hiders << ", \"grids\": " << m.grids
           << ", \"pieces\": " << m.pieces << ", \"shadow_maps\": " << m.shadowMaps
-          << ", \"texture_cache\": " << m.textureCache << "}}";
+          << ", \"texture_cache\": " << m.textureCache << ", \"displays\": " << m.displays << "}}";
     }
     o << "]";
     if (sequence) {

@@ -38,6 +38,7 @@ struct MemoryStats {
     uint64_t pieces = 0;        // split pieces and the buckets' lists of them
     uint64_t shadowMaps = 0;    // the lights' automatic shadow maps
     uint64_t textureCache = 0;  // OIIO's texture tiles, at the frame's end
+    uint64_t displays = 0;      // the display files' pixels held at once (a band when streamed)
 };
 
 struct FrameStats {
