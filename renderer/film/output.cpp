@@ -396,11 +396,8 @@ DisplayWriter::DisplayWriter(const std::vector<DisplaySpec> &displays, const Fil
         describeImage(file, film, options, meta);
         files_->files.push_back(std::move(file));
     }
-    const auto streams = [](const std::string &format) {
-        return format == "openexr" || format == "png" || format == "tiff";
-    };
     for (ImageFile &file : files_->files) {
-        if (!stream || file.deep || !streams(file.format)) continue;
+        if (!stream || file.deep || !streamsFormat(file.format)) continue;
         // Where the file system makes no unnamed file, the image is written whole at the end.
         file.unnamed = std::make_unique<UnnamedFile>(file.display.name);
         if (!file.unnamed->valid()) {

@@ -6,6 +6,10 @@
 
 namespace penumbra {
 
+bool streamsFormat(const std::string &format) {
+    return format == "openexr" || format == "png" || format == "tiff";
+}
+
 std::unique_ptr<ScanlineWriter> openScanlineWriter(const std::string &format,
                                                    const std::string &path, const Image &image,
                                                    int fd) {

@@ -20,6 +20,9 @@ class ScanlineWriter {
     virtual void close() = 0;
 };
 
+// Whether flat images of `format` can be written a band at a time.
+bool streamsFormat(const std::string &format);
+
 // A writer of `format` ("openexr", "png" or "tiff", flat images), or null for a format that is
 // only written whole. `image` gives the size, channels and attributes; its pixels are not read,
 // so a streamed frame needs no image of its whole. With `fd` (an open file the caller keeps,
