@@ -10,6 +10,7 @@
 #include "renderer/dicing/dicer.h"
 #include "renderer/render/memory.h"
 #include "renderer/reyes/shadegrid.h"
+#include "renderer/reyes/splitslot.h"
 #include "renderer/util/perthread.h"
 
 namespace penumbra {
@@ -39,38 +40,6 @@ struct PieceSlot {
     std::atomic<int> buckets{0};
 };
 
-// The buckets [x0, x1] x [y0, y1] (inclusive) that a raster bound reaches; empty when x0 > x1.
-struct BucketSpan {
-    int x0 = 0, x1 = -1, y0 = 0, y1 = -1;
-    int count() const { return x0 > x1 || y0 > y1 ? 0 : (x1 - x0 + 1) * (y1 - y0 + 1); }
-    BucketSpan within(const BucketSpan &o) const {
-        return {std::max(x0, o.x0), std::min(x1, o.x1), std::max(y0, o.y0), std::min(y1, o.y1)};
-    }
-    size_t index(int i, int j) const { return size_t((j - y0) * (x1 - x0 + 1) + i - x0); }
-};
-
-// What one split yields, binned to the buckets of its span: split by the first bucket that
-// needs it and freed after the last, so that pieces live only while buckets in flight need
-// them. A primitive splits into coarse pieces and each coarse piece into pieces to dice.
-template <typename Child, typename ChildSlot>
-struct SplitSlot {
-    BucketSpan span;
-    std::mutex mutex;
-    bool split = false;
-    std::vector<Child> children;
-    std::unique_ptr<ChildSlot[]> slots;
-    // The children each bucket of the span needs, in order: bucket (i, j)'s are binned[start[k]]
-    // to binned[start[k + 1]] for k = span.index(i, j).
-    std::vector<int> start, binned;
-    uint64_t bytes = 0;
-    std::atomic<int> buckets{0};
-
-    template <typename F>
-    void forEachIn(int i, int j, F f) const {
-        const size_t k = span.index(i, j);
-        for (int q = start[k]; q < start[k + 1]; ++q) f(binned[size_t(q)]);
-    }
-};
 using CoarseSlot = SplitSlot<Piece, PieceSlot>;
 using PrimitiveSlot = SplitSlot<Dicer::Bounded, CoarseSlot>;
 
@@ -328,8 +297,7 @@ class Reyes : public VisibilityMethod {
             forEachBucket(spans[k], [&](int i, int j) {
                 slot.binned[fill[slot.span.index(i, j)]++] = int(k);
             });
-        slot.bytes = heapBytes(slot.children) + heapBytes(slot.start) + heapBytes(slot.binned) +
-                     n * sizeof(ChildSlot);
+        slot.bytes = slot.heldBytes();
         pieceMemory_.add(slot.bytes);
         slot.split = true;
         count.dice.add(t0, Clock::now());
@@ -337,14 +305,7 @@ class Reyes : public VisibilityMethod {
     // A bucket is done with the slot: what it split into goes after its last bucket.
     template <typename Child, typename ChildSlot>
     void release(SplitSlot<Child, ChildSlot> &slot) {
-        if (--slot.buckets > 0) return;
-        std::lock_guard lock(slot.mutex);
-        slot.children = {};
-        slot.slots.reset();
-        slot.start = {};
-        slot.binned = {};
-        pieceMemory_.remove(slot.bytes);
-        slot.bytes = 0;
+        if (uint64_t freed = slot.release()) pieceMemory_.remove(freed);
     }
     // A root's raster bound, grown by a sixteenth of its size and a pixel: it is sampled at a
     // coarser spacing than its pieces' bounds, which can reach a little past it.
