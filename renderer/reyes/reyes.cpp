@@ -43,6 +43,12 @@ struct PieceSlot {
 using CoarseSlot = SplitSlot<Piece, PieceSlot>;
 using PrimitiveSlot = SplitSlot<Dicer::Bounded, CoarseSlot>;
 
+// A primitive as the frame holds it: bounded whole, and what it splits into.
+struct PrimitiveEntry {
+    Dicer::Bounded root;
+    PrimitiveSlot slot;
+};
+
 // A piece that a bucket renders: its primitive, coarse piece and piece, in split order.
 struct PieceRef {
     int primitive, coarse, piece;
@@ -75,18 +81,24 @@ class Reyes : public VisibilityMethod {
         PixelRect crop = frame.camera.crop;
         bucketsX_ = (crop.width() + o.bucketX - 1) / o.bucketX;
         bucketsY_ = (crop.height() + o.bucketY - 1) / o.bucketY;
-        prims_.reset(new PrimitiveSlot[prims.size()]);
-        roots_.resize(prims.size());
-        tbb::parallel_for(size_t(0), prims.size(), [&](size_t i) {
+        // The table is allocated in chunks by the threads, so that its pages (fresh, for a
+        // large scene) are first touched in parallel; then each primitive is bounded.
+        const size_t n = prims.size();
+        chunks_.resize((n + ChunkEntries - 1) / ChunkEntries);
+        tbb::parallel_for(size_t(0), chunks_.size(), [&](size_t c) {
+            chunks_[c].reset(new PrimitiveEntry[std::min(ChunkEntries, n - c * ChunkEntries)]);
+        });
+        tbb::parallel_for(size_t(0), n, [&](size_t i) {
             auto t0 = Clock::now();
-            roots_[i] = dicer_.root(prims[i]);
-            if (roots_[i].visible()) prims_[i].span = span(grown(roots_[i].rasterBound()));
-            prims_[i].buckets = prims_[i].span.count();
+            PrimitiveEntry &e = entry(i);
+            e.root = dicer_.root(prims[i]);
+            if (e.root.visible()) e.slot.span = span(grown(e.root.rasterBound()));
+            e.slot.buckets = e.slot.span.count();
             counters_.local().dice.add(t0, Clock::now());
         });
         bucketPrims_.assign(size_t(bucketsX_) * bucketsY_, {});
-        for (size_t p = 0; p < prims.size(); ++p)
-            forEachBucket(prims_[p].span, [&](int i, int j) {
+        for (size_t p = 0; p < n; ++p)
+            forEachBucket(entry(p).slot.span, [&](int i, int j) {
                 bucketPrims_[size_t(j) * bucketsX_ + i].push_back(int(p));
             });
     }
@@ -118,7 +130,7 @@ class Reyes : public VisibilityMethod {
         }
         const int bi = bucket.index % bucketsX_, bj = bucket.index / bucketsX_;
         for (int prim : bucketPrims_[size_t(bucket.index)]) {
-            PrimitiveSlot &slot = prims_[prim];
+            PrimitiveSlot &slot = entry(prim).slot;
             slot.forEachIn(bi, bj, [&](int c) { release(slot.slots[c]); });
             release(slot);
         }
@@ -152,8 +164,8 @@ class Reyes : public VisibilityMethod {
         stats.piecesClipped += c.clipped;
         stats.memory.grids = std::max(stats.memory.grids, gridMemory_.peak());
         stats.memory.hiders = std::max(stats.memory.hiders, hiderMemory_.peak());
-        uint64_t bins = heapBytes(bucketPrims_) + heapBytes(roots_) +
-                        frame_.primitives.size() * sizeof(PrimitiveSlot);
+        uint64_t bins = heapBytes(bucketPrims_) + heapBytes(chunks_) +
+                        frame_.primitives.size() * sizeof(PrimitiveEntry);
         stats.memory.pieces = std::max(stats.memory.pieces, bins + pieceMemory_.peak());
     }
 
@@ -223,10 +235,16 @@ class Reyes : public VisibilityMethod {
         return a.lo.x <= b.hi.x && b.lo.x <= a.hi.x && a.lo.y <= b.hi.y && b.lo.y <= a.hi.y;
     }
 
-    const Piece &piece(PieceRef p) const {
-        return prims_[p.primitive].slots[p.coarse].children[size_t(p.piece)];
+    PrimitiveEntry &entry(size_t i) { return chunks_[i / ChunkEntries][i % ChunkEntries]; }
+    const PrimitiveEntry &entry(size_t i) const {
+        return chunks_[i / ChunkEntries][i % ChunkEntries];
     }
-    PieceSlot &pieceSlot(PieceRef p) { return prims_[p.primitive].slots[p.coarse].slots[p.piece]; }
+    const Piece &piece(PieceRef p) const {
+        return entry(p.primitive).slot.slots[p.coarse].children[size_t(p.piece)];
+    }
+    PieceSlot &pieceSlot(PieceRef p) {
+        return entry(p.primitive).slot.slots[p.coarse].slots[p.piece];
+    }
 
     // The pieces bucket b renders, in the order an eager split of every primitive would give,
     // nearest first. Splits what no bucket has needed yet.
@@ -234,7 +252,7 @@ class Reyes : public VisibilityMethod {
         const int bi = b % bucketsX_, bj = b / bucketsX_;
         std::vector<PieceRef> refs;
         for (int prim : bucketPrims_[size_t(b)]) {
-            PrimitiveSlot &slot = prims_[prim];
+            PrimitiveSlot &slot = entry(prim).slot;
             split(slot, count, [&](std::vector<Dicer::Bounded> &coarse) {
                 // Coarse pieces of about two buckets square: their pieces live for a few buckets.
                 const Vec2 most(2.0f * frame_.options.bucketX, 2.0f * frame_.options.bucketY);
@@ -242,13 +260,13 @@ class Reyes : public VisibilityMethod {
                     Vec2 size = p.rasterBound.hi - p.rasterBound.lo;
                     return size.x <= most.x && size.y <= most.y;
                 };
-                dicer_.split(roots_[size_t(prim)], small, coarse);
+                dicer_.split(entry(prim).root, small, coarse);
             });
             slot.forEachIn(bi, bj, [&](int c) {
                 split(slot.slots[c], count, [&](std::vector<Piece> &pieces) {
                     dicer_.split(slot.children[size_t(c)], pieces);
                     if ((piecesSplit_ += pieces.size()) > budget_)
-                        throw RibError(roots_[size_t(prim)].piece.primitive->primitive->where,
+                        throw RibError(entry(prim).root.piece.primitive->primitive->where,
                                        "the frame dices into more than " + std::to_string(budget_) +
                                            " grids, over what the memory limit allows (Option "
                                            "\"limits\" \"memory\")");
@@ -340,8 +358,9 @@ class Reyes : public VisibilityMethod {
     Dicer dicer_;
     size_t budget_;
     int bucketsX_ = 0, bucketsY_ = 0;
-    std::vector<Dicer::Bounded> roots_;  // per primitive, bounded whole
-    std::unique_ptr<PrimitiveSlot[]> prims_;
+    // Per primitive, in chunks of ChunkEntries.
+    static constexpr size_t ChunkEntries = 256;
+    std::vector<std::unique_ptr<PrimitiveEntry[]>> chunks_;
     std::vector<std::vector<int>> bucketPrims_;  // per bucket, the primitives it reaches
     std::atomic<size_t> piecesSplit_{0};
     PerThread<ReyesCounters> counters_;
