@@ -133,6 +133,7 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
       rays(rays_),
       // (The buckets cover the crop window and set each of its pixels: it starts unset.)
       film(pass_.options.xres, pass_.options.yres, pass_.options.filter, layout, camera.crop) {
+    primitives.reserve(scene.primitives.size());
     for (const Primitive &p : scene.primitives) {
         const Attributes &a = *p.attributes;
         if (!pass.hiddenReflector.empty() && a.reflectionMap == pass.hiddenReflector) continue;

@@ -4,13 +4,14 @@ namespace penumbra {
 
 ViewPrimitive placeInView(const Primitive &p, const TransformKeys &cameraFromWorld,
                           float shutterOpen, float shutterClose) {
-    ViewPrimitive v;
-    v.primitive = &p;
     bool cameraMoves = cameraFromWorld.isMoving();
-    // Only the shutter's stretch of the motion, so a frame sees its own interval only.
-    v.times = shutterKeys(cameraMoves ? mergeTimes(p.times, cameraFromWorld.times) : p.times,
-                          shutterOpen, shutterClose);
-    v.cameraFromObject.clear();
+    // Only the shutter's stretch of the motion, so a frame sees its own interval only. (Built
+    // in place: the members' defaults would each allocate for every primitive of the view.)
+    ViewPrimitive v{&p,
+                    shutterKeys(cameraMoves ? mergeTimes(p.times, cameraFromWorld.times) : p.times,
+                                shutterOpen, shutterClose),
+                    {}};
+    v.cameraFromObject.reserve(v.times.size());
     for (float t : v.times) {
         Mat4 m = cameraFromWorld.at(t) * p.worldFromObjectAt(t);
         // (glm is column-major: m[c][3] is the bottom row.)
