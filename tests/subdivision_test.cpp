@@ -170,8 +170,14 @@ TEST_CASE("bad subdivision topology is a FILE:LINE error") {
     };
     std::vector<float> P(3 * 5, 0.0f);
     for (int k = 0; k < 5; ++k) P[3 * k] = float(k), P[3 * k + 1] = float(k * k % 3);
-    // Three triangles on one edge.
+    // Three triangles on one edge; two on one edge in the same direction (the same two the
+    // other way round are a mesh); a repeated vertex.
     CHECK(error({"catmull-clark", {3, 3, 3}, {0, 1, 2, 1, 0, 3, 0, 1, 4}, {}, {}, {}, {}}, P) == 7);
+    std::vector<float> four(P.begin(), P.begin() + 12);
+    CHECK(error({"catmull-clark", {3, 3}, {0, 1, 2, 0, 1, 3}, {}, {}, {}, {}}, four) == 7);
+    CHECK(error({"catmull-clark", {3, 3}, {0, 1, 2, 1, 0, 3}, {}, {}, {}, {}}, four) == -1);
+    CHECK(error({"catmull-clark", {4}, {0, 1, 1, 2}, {}, {}, {}, {}},
+                std::vector<float>(P.begin(), P.begin() + 9)) == 7);
     // A vertex index beyond "P".
     CHECK(error({"catmull-clark", {3}, {0, 1, 9}, {}, {}, {}, {}}, P) == 7);
     // Tag counts that do not add up.

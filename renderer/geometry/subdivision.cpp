@@ -2,7 +2,8 @@
 
 #include "renderer/util/random.h"
 
-#include <map>
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
@@ -136,9 +137,18 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
                                   " integers and " + std::to_string(needFloats) + " floats, got " +
                                   std::to_string(in.intargs.size()) + " and " +
                                   std::to_string(in.floatargs.size()));
-    // Non-manifold edges (more than two faces, or one face twice in the same direction).
+    // Non-manifold edges (more than two faces, or one face twice in the same direction), found
+    // with the edges sorted so that repeats lie side by side (ordered maps of every edge took
+    // longer than the rest of the checks together on a large mesh).
     {
-        std::map<std::pair<int, int>, int> directed;
+        auto key = [](int a, int b) { return uint64_t(uint32_t(a)) << 32 | uint32_t(b); };
+        auto fail = [&](uint64_t e) {
+            throw RibError(where, "SubdivisionMesh: non-manifold edge " +
+                                      std::to_string(uint32_t(e >> 32)) + "-" +
+                                      std::to_string(uint32_t(e)));
+        };
+        std::vector<uint64_t> directed;
+        directed.reserve(in.verts.size());
         size_t base = 0;
         for (int n : in.nverts) {
             for (int k = 0; k < n; ++k) {
@@ -146,17 +156,21 @@ ShapeList buildSubdivisionMesh(const SubdivisionInput &in, const ParamList &para
                 if (a == b)
                     throw RibError(where,
                                    "SubdivisionMesh: a face repeats vertex " + std::to_string(a));
-                if (++directed[{a, b}] > 1)
-                    throw RibError(where, "SubdivisionMesh: non-manifold edge " +
-                                              std::to_string(a) + "-" + std::to_string(b));
+                directed.push_back(key(a, b));
             }
             base += size_t(n);
         }
-        std::map<std::pair<int, int>, int> undirected;
-        for (const auto &[e, c] : directed)
-            if ((undirected[{std::min(e.first, e.second), std::max(e.first, e.second)}] += c) > 2)
-                throw RibError(where, "SubdivisionMesh: non-manifold edge " +
-                                          std::to_string(e.first) + "-" + std::to_string(e.second));
+        std::sort(directed.begin(), directed.end());
+        if (auto twice = std::adjacent_find(directed.begin(), directed.end());
+            twice != directed.end())
+            fail(*twice);
+        for (uint64_t &e : directed) {
+            uint32_t a = uint32_t(e >> 32), b = uint32_t(e);
+            e = key(int(std::min(a, b)), int(std::max(a, b)));
+        }
+        std::sort(directed.begin(), directed.end());
+        for (size_t i = 2; i < directed.size(); ++i)
+            if (directed[i] == directed[i - 2]) fail(directed[i]);
     }
 
     PrimvarCounts counts;
