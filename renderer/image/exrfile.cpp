@@ -217,18 +217,13 @@ void ExrScanlineWriter::close() {
 }
 
 std::string writeExr(const std::string &path, const Image &image) {
-    try {
-        // Chunks compress on OpenEXR's threads, as many as the frame may use: while a frame is
-        // written its bucket threads are idle (none: the caller compresses them itself).
-        int threads =
-            int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
-        ExrScanlineWriter out(path, image, threads > 1 ? threads : 0);
-        out.writeRows(image.pixels.data(), image.height);
-        out.close();
-        return "";
-    } catch (const std::exception &e) {
-        return e.what();
-    }
+    // Chunks compress on OpenEXR's threads, as many as the frame may use: while a frame is
+    // written its bucket threads are idle (none: the caller compresses them itself).
+    int threads =
+        int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    return writeWhole(image, [&] {
+        return std::make_unique<ExrScanlineWriter>(path, image, threads > 1 ? threads : 0);
+    });
 }
 
 std::string readExrHeader(const std::string &path, Image &image) {

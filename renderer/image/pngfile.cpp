@@ -190,14 +190,7 @@ void PngScanlineWriter::close() {
 }
 
 std::string writePng(const std::string &path, const Image &image) {
-    try {
-        PngScanlineWriter out(path, image);
-        out.writeRows(image.pixels.data(), image.height);
-        out.close();
-        return "";
-    } catch (const std::exception &e) {
-        return e.what();
-    }
+    return writeWhole(image, [&] { return std::make_unique<PngScanlineWriter>(path, image); });
 }
 
 }  // namespace penumbra

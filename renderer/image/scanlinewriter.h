@@ -3,6 +3,7 @@
 // writes in scanline order (OpenEXR, PNG, TIFF); writing a whole image is one band.
 #pragma once
 
+#include <exception>
 #include <memory>
 #include <string>
 
@@ -31,5 +32,18 @@ bool streamsFormat(const std::string &format);
 std::unique_ptr<ScanlineWriter> openScanlineWriter(const std::string &format,
                                                    const std::string &path, const Image &image,
                                                    int fd = -1);
+
+// Writes `image` whole, as one band, through the writer `open` makes: "" or what failed.
+template <typename Open>
+std::string writeWhole(const Image &image, Open open) {
+    try {
+        std::unique_ptr<ScanlineWriter> out = open();
+        out->writeRows(image.pixels.data(), image.height);
+        out->close();
+        return "";
+    } catch (const std::exception &e) {
+        return e.what();
+    }
+}
 
 }  // namespace penumbra

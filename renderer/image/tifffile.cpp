@@ -140,14 +140,7 @@ void TiffScanlineWriter::close() {
 }
 
 std::string writeTiff(const std::string &path, const Image &image) {
-    try {
-        TiffScanlineWriter out(path, image);
-        out.writeRows(image.pixels.data(), image.height);
-        out.close();
-        return "";
-    } catch (const std::exception &e) {
-        return e.what();
-    }
+    return writeWhole(image, [&] { return std::make_unique<TiffScanlineWriter>(path, image); });
 }
 
 bool isTiffFile(const std::string &path) {
