@@ -21,11 +21,13 @@ class Illuminance {
     Color specular(int i, const Vec3 &Nf, const Vec3 &V, float roughness) const;
 
   private:
-    int size_;
+    int size_, lights_ = 0;  // lights_: the non-ambient lights' samples, each a light here
     SpecularConvention convention_;
     std::vector<Color> ambient_;
-    std::vector<std::vector<Vec3>> L_;
-    std::vector<std::vector<Color>> Cl_;
+    // Light l's direction (normalised) and colour at point i: [l * size_ + i]. One array each,
+    // not one per light: a grid's shading allocates three arrays, whatever its lights.
+    std::vector<Vec3> L_;
+    std::vector<Color> Cl_;
 };
 
 inline Vec3 faceforward(const Vec3 &N, const Vec3 &I) { return glm::dot(N, I) > 0 ? -N : N; }

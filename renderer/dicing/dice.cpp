@@ -19,10 +19,17 @@ namespace {
 void snapEdge(const ViewPrimitive &prim, const Edge &edge, int n, int key, Vec3 *out, Vec2 *uvOut,
               int stride) {
     int S = edge.segments();
-    std::vector<Vec2> uv(S + 1);
+    // An edge's vertices on the stack, but for a rare long one: this runs four times a grid.
+    constexpr int Short = 64;
+    Vec2 uvShort[Short];
+    Vec3 PShort[Short];
+    std::vector<Vec2> uvLong;
+    std::vector<Vec3> PLong;
+    if (S + 1 > Short) uvLong.resize(size_t(S) + 1), PLong.resize(size_t(S) + 1);
+    Vec2 *uv = S + 1 > Short ? uvLong.data() : uvShort;
+    Vec3 *P = S + 1 > Short ? PLong.data() : PShort;
     for (int k = 0; k <= S; ++k) uv[k] = edge.vertex(k);
-    std::vector<Vec3> P(S + 1);
-    prim.positions(key, S + 1, uv.data(), P.data());
+    prim.positions(key, S + 1, uv, P);
     for (int i = 0; i <= n; ++i) {
         int k = S == 0 ? 0 : int((int64_t(i) * S + n / 2) / n);
         out[i * stride] = P[k];

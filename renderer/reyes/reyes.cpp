@@ -5,6 +5,7 @@
 #include <chrono>
 #include <mutex>
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "renderer/dicing/dicer.h"
@@ -185,8 +186,8 @@ class Reyes : public VisibilityMethod {
             auto t0 = Clock::now();
             Grid diced = dicer_.dice(piece(p));
             auto t1 = Clock::now();
-            slot.grid =
-                std::make_shared<ShadedGrid>(shadeGrid(diced, frame_.camera, frame_.shading));
+            slot.grid = std::make_shared<ShadedGrid>(
+                shadeGrid(diced, frame_.camera, frame_.shading, shadingPoints_.local()));
             count.shade.add(t1, Clock::now());
             count.dice.add(t0, t1);
             slot.bytes = slot.grid->bytes();
@@ -364,6 +365,8 @@ class Reyes : public VisibilityMethod {
     std::vector<std::vector<int>> bucketPrims_;  // per bucket, the primitives it reaches
     std::atomic<size_t> piecesSplit_{0};
     PerThread<ReyesCounters> counters_;
+    // Each thread's shading points, whose arrays one grid after another reuses.
+    tbb::enumerable_thread_specific<ShadingPoints> shadingPoints_;
     MemoryGauge gridMemory_, hiderMemory_, pieceMemory_;
 };
 

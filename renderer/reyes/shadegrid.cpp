@@ -63,7 +63,8 @@ void project(const Grid &g, const Camera &camera, ShadedGrid &out) {
 
 }  // namespace
 
-ShadedGrid shadeGrid(const Grid &g, const Camera &camera, const ShadingSetup &setup) {
+ShadedGrid shadeGrid(const Grid &g, const Camera &camera, const ShadingSetup &setup,
+                     ShadingPoints &pts) {
     const ViewPrimitive &view = *g.primitive;
     const Attributes &attr = view.attributes();
     int n = g.vertexCount(), nu = g.nu, nv = g.nv;
@@ -82,7 +83,7 @@ ShadedGrid shadeGrid(const Grid &g, const Camera &camera, const ShadingSetup &se
                 coarse.uv.push_back(sampleGrid(g.uv.data(), nu, nv, x, y));
                 coarse.P[0].push_back(sampleGrid(g.P[0].data(), nu, nv, x, y));
             }
-        ShadedGrid shaded = shadeGrid(coarse, camera, setup);
+        ShadedGrid shaded = shadeGrid(coarse, camera, setup, pts);
         ShadedGrid out;
         out.nu = nu, out.nv = nv;
         out.primitive = &view;
@@ -123,7 +124,6 @@ ShadedGrid shadeGrid(const Grid &g, const Camera &camera, const ShadingSetup &se
     const std::vector<Vec3> &P = g.P[0];
     float time = view.times[0];
 
-    ShadingPoints pts;
     evaluateShadingInputs(*view.primitive, n, g.uv.data(), nullptr, time, pts);
     // I: from the eye to the point (orthographic: straight along the view), in world space.
     Mat4 worldFromCamera = glm::inverse(camera.cameraFromWorld.at(time));

@@ -28,6 +28,9 @@ struct ShadedGrid {
     }
 };
 
-ShadedGrid shadeGrid(const Grid &grid, const Camera &camera, const ShadingSetup &setup);
+// `points`: the shading points' arrays, which a thread keeps from grid to grid, so that a grid
+// allocates only what it keeps (their contents on return are of no use).
+ShadedGrid shadeGrid(const Grid &grid, const Camera &camera, const ShadingSetup &setup,
+                     ShadingPoints &points);
 
 }  // namespace penumbra

@@ -94,15 +94,16 @@ void evaluateShadingInputs(const Primitive &prim, int n, const Vec2 *uv, const f
     g.size = n;
     g.P.resize(n), g.dPdu.resize(n), g.dPdv.resize(n), g.Ng.resize(n), g.N.resize(n);
     g.I.resize(n);
-    // Positions and derivatives in object space: one deformation key for all, or per point.
-    std::vector<Vec3> Pobj(n), du(n), dv(n);
+    // Positions and derivatives in object space, where the world-space ones go (each point is
+    // moved to world space in place): one deformation key for all, or per point.
+    Vec3 *Pobj = g.P.data(), *du = g.dPdu.data(), *dv = g.dPdv.data();
     bool deforms = prim.shapes.size() > 1;
     int key0 = 0;
     if (!times || !deforms) {
         float f;
         findKey(prim.shapeTimes, time, &key0, &f);
         if (times || f == 0 || key0 + 1 >= int(prim.shapes.size())) {
-            prim.shapes[key0]->evaluate(n, uv, Pobj.data(), du.data(), dv.data());
+            prim.shapes[key0]->evaluate(n, uv, Pobj, du, dv);
         } else {
             for (int i = 0; i < n; ++i) surfaceAt(prim, uv[i], time, &Pobj[i], &du[i], &dv[i]);
         }
@@ -128,9 +129,9 @@ void evaluateShadingInputs(const Primitive &prim, int n, const Vec2 *uv, const f
             shape.evaluate(1, &q, &p, &a, &b);
             ng = glm::cross(a, b);
         }
-        g.P[i] = transformPoint(m, Pobj[i]);
-        g.dPdu[i] = transformVector(m, du[i]);
-        g.dPdv[i] = transformVector(m, dv[i]);
+        Pobj[i] = transformPoint(m, Pobj[i]);
+        du[i] = transformVector(m, du[i]);
+        dv[i] = transformVector(m, dv[i]);
         Vec3 nw = transformNormal(normalMatrix, ng);
         g.Ng[i] = prim.flipNormals ? -nw : nw;
     }

@@ -27,6 +27,7 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
     ShadingBatch b = g.batch();
     LightList lights;
     const auto &all = *setup.lights;
+    lights.lights.reserve(all.size());
     for (size_t l = 0; l < all.size(); ++l)
         if (l < attr.lightsOn.size() && attr.lightsOn[l] && all[l])
             lights.lights.push_back(all[l].get());
