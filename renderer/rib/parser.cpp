@@ -75,10 +75,15 @@ class RequestReader {
         }
         req.name = std::move(tok_.text);
         req.where = lexer_.location(tok_.line);
-        req.args.clear();
+        // The values of the request read into `req` before are filled again: their arrays keep
+        // their storage (the pipeline's batches of requests come back to be refilled).
+        size_t used = 0;
         tok_ = lexer_.next();
         while (tok_.kind != Token::End && tok_.kind != Token::Name) {
-            RibValue value;
+            if (used == req.args.size()) req.args.emplace_back();
+            RibValue &value = req.args[used++];
+            value.numbers.clear();
+            value.strings.clear();
             if (tok_.kind == Token::Number) {
                 value.kind = RibValue::Number;
                 value.numbers.push_back(tok_.number);
@@ -90,9 +95,9 @@ class RequestReader {
             } else {
                 throw RibError(lexer_.location(tok_.line), "unbalanced ']'");
             }
-            req.args.push_back(std::move(value));
             tok_ = lexer_.next();
         }
+        req.args.resize(used);
         return true;
     }
 
