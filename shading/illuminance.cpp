@@ -8,22 +8,22 @@ Illuminance::Illuminance(const ShadingBatch &batch, const ShadingContext &ctx)
     : size_(batch.size), convention_(ctx.specular), ambient_(batch.size, Color(0.0f)) {
     // Room for every non-ambient light's samples, and past them for the largest ambient one's.
     const size_t n = size_t(size_);
-    int ambientSamples = 0;
+    int lights = 0, ambientSamples = 0;
     for (const LightShader *light : ctx.lights.lights) {
         const int samples = std::max(1, light->sampleCount(batch));
         if (light->isAmbient())
             ambientSamples = std::max(ambientSamples, samples);
         else
-            lights_ += samples;
+            lights += samples;
     }
-    L_.resize(n * size_t(lights_ + ambientSamples));
+    L_.resize(n * size_t(lights + ambientSamples));
     Cl_.resize(L_.size());
     size_t at = 0;  // where the next light's samples go
     for (const LightShader *light : ctx.lights.lights) {
         const int samples = std::max(1, light->sampleCount(batch));
         if (light->isAmbient()) {
-            Color *Cl = Cl_.data() + n * size_t(lights_);
-            light->illuminate(batch, ctx, L_.data() + n * size_t(lights_), Cl);
+            Color *Cl = Cl_.data() + n * size_t(lights);
+            light->illuminate(batch, ctx, L_.data() + n * size_t(lights), Cl);
             for (size_t k = 0; k < n * size_t(samples); ++k) ambient_[k % n] += Cl[k];
             continue;
         }
@@ -33,7 +33,7 @@ Illuminance::Illuminance(const ShadingBatch &batch, const ShadingContext &ctx)
         for (size_t i = at; i < at + n * size_t(samples); ++i) L_[i] = safeNormalize(L_[i]);
         at += n * size_t(samples);
     }
-    L_.resize(n * size_t(lights_));  // (the ambient lights' room is not needed after this)
+    L_.resize(n * size_t(lights));  // (the ambient lights' room is not needed after this)
     Cl_.resize(L_.size());
 }
 

@@ -21,11 +21,12 @@ class Illuminance {
     Color specular(int i, const Vec3 &Nf, const Vec3 &V, float roughness) const;
 
   private:
-    int size_, lights_ = 0;  // lights_: the non-ambient lights' samples, each a light here
+    int size_;
     SpecularConvention convention_;
     std::vector<Color> ambient_;
-    // Light l's direction (normalised) and colour at point i: [l * size_ + i]. One array each,
-    // not one per light: a grid's shading allocates three arrays, whatever its lights.
+    // Light l's direction (normalised) and colour at point i: [l * size_ + i], each sample of a
+    // non-ambient light a light of its own. One array each, not one per light: a grid's shading
+    // allocates three arrays, whatever its lights.
     std::vector<Vec3> L_;
     std::vector<Color> Cl_;
 };
