@@ -15,6 +15,9 @@
 #include <thread>
 #include <vector>
 
+#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
+
 #include "gitversion.h"
 #include "renderer/cli/accuracy.h"
 #include "renderer/cli/compare.h"
@@ -121,6 +124,8 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
     bool failed = false;
     try {
         FrameStream stream(input, diagnostics);
+        // TBB's workers start while the first frame parses, not at its first parallel loop.
+        if (settings.threads != 1) tbb::this_task_arena::enqueue([] {});
         while (std::optional<Job> job = stream.next()) {
             if (job->make) {
                 // --resume: a texture already made is left as it is.
@@ -204,6 +209,9 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
 }  // namespace
 
 int main(int argc, char **argv) {
+    // The image library plugin's dependencies start an OpenBLAS thread pool Penumbra never uses;
+    // set before any thread exists, and a user's own value wins.
+    setenv("OPENBLAS_NUM_THREADS", "1", 0);
     // Buckets allocate and free the same large buffers over and over: keep them in the heap
     // instead of mapping and unmapping (and faulting in) fresh pages each time.
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
@@ -326,5 +334,10 @@ int main(int argc, char **argv) {
 
     Diagnostics diagnostics(&std::cerr);
     diagnostics.setQuiet(quiet);
-    return renderSequence(request, settings, diagnostics);
+    // TBB's workers are joined before exit, so none is still ending while exit handlers run
+    // (LeakSanitizer's tracer, stopping every thread then, can crash on one that is ending).
+    tbb::task_scheduler_handle workers{tbb::attach{}};
+    int status = renderSequence(request, settings, diagnostics);
+    tbb::finalize(workers, std::nothrow);
+    return status;
 }
