@@ -444,7 +444,13 @@ TEST_CASE("ray traced: a sequence keeps its static geometry from frame to frame"
     settings.geometryCache = &cache;
     auto a = test::parseScenes(frame(-1), &quiet), b = test::parseScenes(frame(1), &quiet),
          c = test::parseScenes(frame(1), &quiet);
+    // A frame that traces no rays starts no Embree device.
+    RenderSettings reyes = settings;
+    reyes.hider = HiderKind::Hidden;
+    renderFrame(*a[0], reyes, quiet);
+    CHECK_FALSE(cache.deviceStarted());
     FrameStats first = renderFrame(*a[0], settings, quiet).stats;
+    CHECK(cache.deviceStarted());
     CHECK(first.rayGeometriesReused == 0);
     cache.nextFrame();
     // The small ball moved between the frames: the sphere and the patch are kept, it is not.

@@ -44,11 +44,16 @@ struct RayGeometry {
 // what the last frame used is kept, so a long sequence does not accumulate them.
 class GeometryCache {
   public:
-    GeometryCache() : device_(std::make_shared<EmbreeDevice>()) {}
+    GeometryCache() = default;
     ~GeometryCache();
     GeometryCache(const GeometryCache &) = delete;
     GeometryCache &operator=(const GeometryCache &) = delete;
-    std::shared_ptr<EmbreeDevice> device() const { return device_; }
+    // Started by the first frame that traces rays: a sequence that never does pays nothing.
+    std::shared_ptr<EmbreeDevice> device();
+    bool deviceStarted() {
+        std::lock_guard lock(mutex_);
+        return device_ != nullptr;
+    }
     // The geometry kept under this fingerprint (retained for the caller), or false.
     bool find(uint64_t key, RTCGeometry *geometry, std::shared_ptr<const RayGeometry> *record);
     void insert(uint64_t key, RTCGeometry geometry, std::shared_ptr<const RayGeometry> record);

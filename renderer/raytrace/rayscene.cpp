@@ -205,6 +205,12 @@ GeometryCache::~GeometryCache() {
     for (auto &[key, e] : entries_) rtcReleaseGeometry(e.geometry);
 }
 
+std::shared_ptr<EmbreeDevice> GeometryCache::device() {
+    std::lock_guard lock(mutex_);
+    if (!device_) device_ = std::make_shared<EmbreeDevice>();
+    return device_;
+}
+
 bool GeometryCache::find(uint64_t key, RTCGeometry *geometry,
                          std::shared_ptr<const RayGeometry> *record) {
     std::lock_guard lock(mutex_);
