@@ -105,8 +105,9 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
     input.files = request.files;
     input.frames = request.frames;
     input.validateFirst = request.validateFirst;
-    // One thread asked for, one thread parses.
-    input.pipelineParse = settings.threads != 1 && std::thread::hardware_concurrency() > 1;
+    // One thread asked for (or one core), one thread parses and TBB starts no worker early.
+    const bool parallel = settings.threads != 1 && std::thread::hardware_concurrency() > 1;
+    input.pipelineParse = parallel;
     std::vector<FrameStats> frames;
     SequenceStats sequence;
     sequence.inputs = int(request.files.size());
@@ -125,7 +126,7 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
     try {
         FrameStream stream(input, diagnostics);
         // TBB's workers start while the first frame parses, not at its first parallel loop.
-        if (settings.threads != 1) tbb::this_task_arena::enqueue([] {});
+        if (parallel) tbb::this_task_arena::enqueue([] {});
         while (std::optional<Job> job = stream.next()) {
             if (job->make) {
                 // --resume: a texture already made is left as it is.
