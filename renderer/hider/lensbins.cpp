@@ -29,30 +29,32 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     const int py0 = std::max(S.rect.y0, int(std::floor(bound.lo.y - ly - ry))),
               py1 = std::min(S.rect.y1 - 1, int(std::floor(bound.hi.y + ly + ry)));
     const size_t cells = size_t(width) * size_t(height);
-    start.assign(cells + 1, 0);
+    // One count more than the cells': candidates that fall in none count there (cell `cells`),
+    // so that neither pass branches on whether a sample lands.
+    start.assign(cells + 2, 0);
     const int N = S.perPixel;
     const size_t pixelsX = size_t(std::max(0, px1 - px0 + 1)),
                  candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * count : 0;
-    // Each candidate's cell (or none), counted per cell; then placed cell by cell. (Locals and
-    // raw pointers throughout: a store through a uint32_t could alias the int members.)
-    constexpr uint32_t None = ~0u;
+    // Each candidate's cell, counted per cell; then placed cell by cell. (Locals and raw pointers
+    // throughout: a store through a uint32_t could alias the int members and the set's data.)
+    const uint32_t none = uint32_t(cells);
     cell_.resize(candidates);
     uint32_t *const cellOf = cell_.data(), *const count_ = start.data() + 1;
     const float fx0 = float(x0), fy0 = float(y0), fw = float(width), fh = float(height), mid = wmid;
     const uint32_t w = uint32_t(width);
+    const float *const Sx = S.x.data(), *const Sy = S.y.data(), *const Su = S.lensU.data(),
+                       *const Sv = S.lensV.data();
     // Whole batches of a pixel's samples, and cell indices that floats hold exactly.
     const bool lanes = count % int(SampleLanes) == 0 && cells < (size_t(1) << 24);
     size_t i = 0;
     for (int py = py0; py <= py1 && candidates; ++py)
         for (int px = px0; px <= px1; ++px, i += size_t(count)) {
             const size_t p = S.pixelIndex(px, py), s0 = p * N + size_t(first);
-            if (!S.isActive(p)) {
-                std::fill_n(cellOf + i, count, None);
-                continue;
-            }
-            const float *xs = &S.x[s0], *ys = &S.y[s0], *us = &S.lensU[s0], *vs = &S.lensV[s0];
+            if (!S.isActive(p)) continue;  // (the second pass skips it too)
+            const float *xs = Sx + s0, *ys = Sy + s0, *us = Su + s0, *vs = Sv + s0;
             if (lanes) {
                 // The scalar loop's operations, lanes at once; the cell index is exact in float.
+                const auto outside = FloatBatch(float(none));
                 for (int k = 0; k < count; k += int(SampleLanes)) {
                     const FloatBatch cx = xsimd::floor(FloatBatch::load_unaligned(xs + k) -
                                                        FloatBatch::load_unaligned(us + k) *
@@ -64,31 +66,29 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
                                           FloatBatch(fy0);
                     const auto in = (cx >= FloatBatch(0.0f)) & (cx < FloatBatch(fw)) &
                                     (cy >= FloatBatch(0.0f)) & (cy < FloatBatch(fh));
-                    // (-1 converts to None.)
-                    xsimd::to_int(xsimd::select(in, cy * FloatBatch(fw) + cx, FloatBatch(-1.0f)))
+                    xsimd::to_int(xsimd::select(in, cy * FloatBatch(fw) + cx, outside))
                         .store_unaligned(reinterpret_cast<int32_t *>(cellOf + i + size_t(k)));
                 }
-                for (int k = 0; k < count; ++k)
-                    if (const uint32_t c = cellOf[i + size_t(k)]; c != None) ++count_[c];
+                for (int k = 0; k < count; ++k) ++count_[cellOf[i + size_t(k)]];
                 continue;
             }
             for (int k = 0; k < count; ++k) {
                 const float cx = std::floor(xs[k] - us[k] * scaleX * mid) - fx0,
                             cy = std::floor(ys[k] - vs[k] * scaleY * mid) - fy0;
                 const bool in = cx >= 0 && cx < fw && cy >= 0 && cy < fh;
-                const uint32_t c = in ? uint32_t(cy) * w + uint32_t(cx) : None;
+                const uint32_t c = in ? uint32_t(cy) * w + uint32_t(cx) : none;
                 cellOf[i + size_t(k)] = c;
-                if (in) ++count_[c];
+                ++count_[c];
             }
         }
     for (size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
     const size_t n = cells ? start[cells] : 0;
-    // (Resized, not refilled: the padding is read, never used; its indices name sample 0, so
-    // that reading what they name stays inside the set.)
     index.resize(n + Padding), pixel.resize(n + Padding);
-    std::fill_n(index.begin() + std::ptrdiff_t(n), Padding, 0u);
     x.resize(n + Padding), y.resize(n + Padding), u.resize(n + Padding), v.resize(n + Padding);
+    // Candidates in no cell are all written to the first slot of the padding (their cursor,
+    // start[cells] = n, never moves).
     cursor_.assign(start.begin(), start.end() - 1);
+    start.pop_back();
     uint32_t *const cursor = cursor_.data(), *const toIndex = index.data(),
                     *const toPixel = pixel.data();
     float *const toX = x.data(), *const toY = y.data(), *const toU = u.data(),
@@ -97,16 +97,22 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     for (int py = py0; py <= py1 && candidates; ++py)
         for (int px = px0; px <= px1; ++px) {
             const size_t p = S.pixelIndex(px, py);
+            if (!S.isActive(p)) {
+                i += size_t(count);
+                continue;
+            }
             const uint32_t at0 = uint32_t(px - S.rect.x0) | uint32_t(py - S.rect.y0) << 16;
             for (size_t s = p * N + size_t(first), e = s + size_t(count); s < e; ++s, ++i) {
-                const uint32_t c = cellOf[i];
-                if (c == None) continue;
-                const uint32_t at = cursor[c]++;
+                const uint32_t c = cellOf[i], at = cursor[c];
+                cursor[c] = at + (c != none);
                 toIndex[at] = uint32_t(s), toPixel[at] = at0;
-                toX[at] = S.x[s], toY[at] = S.y[s];
-                toU[at] = S.lensU[s] * scaleX, toV[at] = S.lensV[s] * scaleY;
+                toX[at] = Sx[s], toY[at] = Sy[s];
+                toU[at] = Su[s] * scaleX, toV[at] = Sv[s] * scaleY;
             }
         }
+    // (The padding is read, never used; its indices name sample 0, so that reading what they
+    // name stays inside the set.)
+    std::fill_n(index.begin() + std::ptrdiff_t(n), Padding, 0u);
 }
 
 }  // namespace penumbra

@@ -1,7 +1,9 @@
 #include "renderer/sampling/samples.h"
 
 #include <algorithm>
+#include <bit>
 #include <numeric>
+#include <optional>
 
 #include <xsimd/xsimd.hpp>
 
@@ -96,14 +98,33 @@ std::vector<int> bayerMatrix(int n) {
 // block's spread). Independent strata per pixel are not enough: a filter wider than a pixel
 // takes part of its neighbours' samples (half of each, for a box 2 wide), and those parts then
 // held unbalanced times, so a wider filter was noisier under motion.
-void dyadicStrata(int n, const std::vector<int> &bayer, Rng &rng, std::vector<int> &strata) {
-    uint32_t symmetry = rng.below(8), mask = rng.below(uint32_t(n * n));
-    for (int sy = 0; sy < n; ++sy)
-        for (int sx = 0; sx < n; ++sx) {
-            int x = symmetry & 1 ? n - 1 - sx : sx, y = symmetry & 2 ? n - 1 - sy : sy;
-            if (symmetry & 4) std::swap(x, y);
-            strata[sy * n + sx] = int(uint32_t(bayer[size_t(y) * n + x]) ^ mask);
-        }
+struct DyadicStrata {
+    // The n x n Bayer matrix in each of its eight symmetries (bit 0 flips x, bit 1 y, bit 2
+    // swaps them), made once per sample set rather than per pixel.
+    explicit DyadicStrata(int n) : n(n), symmetric(size_t(8) * n * n) {
+        const std::vector<int> bayer = bayerMatrix(n);
+        for (int symmetry = 0; symmetry < 8; ++symmetry)
+            for (int sy = 0; sy < n; ++sy)
+                for (int sx = 0; sx < n; ++sx) {
+                    int x = symmetry & 1 ? n - 1 - sx : sx, y = symmetry & 2 ? n - 1 - sy : sy;
+                    if (symmetry & 4) std::swap(x, y);
+                    symmetric[(size_t(symmetry) * n + sy) * n + sx] = bayer[size_t(y) * n + x];
+                }
+    }
+    void draw(Rng &rng, std::vector<int> &strata) const {
+        const uint32_t symmetry = rng.below(8), mask = rng.below(uint32_t(n * n));
+        const int *m = &symmetric[size_t(symmetry) * n * n];
+        for (int i = 0; i < n * n; ++i) strata[i] = int(uint32_t(m[i]) ^ mask);
+    }
+    int n;
+    std::vector<int> symmetric;
+};
+
+// With one sample per pixel, the pixel's time in its 4 x 4 ordered-dither tile
+// (SampleSettings::tiledTime), from its jitter j.
+float tiledTime(int px, int py, float j) {
+    static constexpr int bayer[16] = {0, 8, 2, 10, 12, 4, 14, 6, 3, 11, 1, 9, 15, 7, 13, 5};
+    return (float(bayer[(py & 3) * 4 + (px & 3)]) + j) / 16;
 }
 
 }  // namespace
@@ -120,28 +141,39 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     out.shutterClose = s.shutterClose;
     out.batch = s.batch;
     out.active.clear();
+    bool sobol = s.sampler == SamplerKind::Sobol && sobolSupports(s.nx, s.ny);
     out.x.resize(total), out.y.resize(total), out.time.resize(total);
     out.lensU.resize(total), out.lensV.resize(total);
+    // (Stratified sets write every entry of these; Sobol points name their image strata by
+    // where they fall, so those start cleared.)
+    if (sobol) {
+        out.lensStratum.assign(s.lens ? total : 0, 0);
+        out.imageOrder.assign(s.motion ? total : 0, 0);
+    } else {
+        out.lensStratum.resize(s.lens ? total : 0);
+        out.imageOrder.resize(s.motion ? total : 0);
+    }
     std::vector<int> timeStratum(N), lensStratum(N);
-    out.lensStratum.assign(s.lens ? total : 0, 0);
-    out.imageOrder.assign(s.motion ? total : 0, 0);
     float duration = s.shutterClose - s.shutterOpen;
-    bool sobol = s.sampler == SamplerKind::Sobol && sobolSupports(s.nx, s.ny);
     int bits = 0;
     while ((1 << bits) < N) ++bits;
-    // Per sample, in generation order: unit-square values and the strata they fall in.
-    std::vector<Vec2> image(N), lens(N);
-    std::vector<float> lensU(N), lensV(N);  // the lens positions on the disk
-    std::vector<float> times(N);
-    std::vector<int> imageCell(N);
-    // Square powers of two take dyadic strata (see dyadicStrata); others shuffle independently.
+    // Per sample of a Sobol pixel, in generation order: unit-square values and their strata.
+    std::vector<Vec2> image(sobol ? N : 0), lens(sobol ? N : 0);
+    std::vector<float> times(sobol ? N : 0);
+    std::vector<int> imageCell(sobol ? N : 0);
+    // Square powers of two take dyadic strata (see DyadicStrata); others shuffle independently.
     bool dyadic = s.nx == s.ny && s.nx > 1 && (s.nx & (s.nx - 1)) == 0;
-    std::vector<int> bayer = dyadic ? bayerMatrix(s.nx) : std::vector<int>{};
+    const std::optional<DyadicStrata> dyadicStrata =
+        dyadic && s.motion && !sobol ? std::optional<DyadicStrata>(s.nx) : std::nullopt;
     // A still pinhole frame skips all of a pixel's shuffle draws in one jump, and each sample's
     // time and lens draws in another (the per-pixel generators share one stream).
     const bool still = !s.motion && !s.lens;
     const Rng::Jump stillShuffle = Rng(0).jump(2 * uint64_t(N - 1) + (dyadic ? 2 : 0)),
                     stillSample = Rng(0).jump(s.jitter ? 3 : 0);
+    // A lens stratum's column and row (a shift and a mask for a power of two).
+    const bool pow2X = (s.nx & (s.nx - 1)) == 0;
+    const int shiftX = std::countr_zero(unsigned(s.nx));
+    const float nx = float(s.nx), ny = float(s.ny), n = float(N);
     for (int py = rect.y0; py < rect.y1; ++py)
         for (int px = rect.x0; px < rect.x1; ++px) {
             uint64_t pixelSeed = hashValues(uint64_t(s.frame), uint64_t(uint32_t(px)),
@@ -149,6 +181,11 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
             // Sobol batches share the pixel's scrambles (one sequence); strata draw afresh.
             Rng rng(s.batch == 0 || sobol ? pixelSeed : hashValues(pixelSeed, uint64_t(s.batch)));
             auto jitter = [&]() { return s.jitter ? rng.uniform() : 0.5f; };
+            const size_t base = out.pixelIndex(px, py) * N;
+            float *const x = &out.x[base], *const y = &out.y[base], *const time = &out.time[base],
+                         *const lensU = &out.lensU[base], *const lensV = &out.lensV[base];
+            // Stored at the index of its time stratum when times matter, else of its image
+            // stratum.
             if (sobol) {
                 uint32_t h[6];
                 for (int d = 0; d < 6; ++d) h[d] = uint32_t(hashValues(pixelSeed, uint64_t(d + 1)));
@@ -174,6 +211,20 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                     lensStratum[i] = std::min(int(lens[i].y * s.ny), s.ny - 1) * s.nx +
                                      std::min(int(lens[i].x * s.nx), s.nx - 1);
                 }
+                if (s.tiledTime && N == 1 && s.motion) times[0] = tiledTime(px, py, jitter());
+                for (int i = 0; i < N; ++i) {
+                    const size_t k = size_t(s.motion ? timeStratum[i] : imageCell[i]);
+                    if (s.motion) out.imageOrder[base + imageCell[i]] = uint16_t(timeStratum[i]);
+                    x[k] = px + image[i].x;
+                    y[k] = py + image[i].y;
+                    time[k] = s.motion ? s.shutterOpen + duration * times[i] : s.shutterOpen;
+                    if (s.lens) {
+                        lensU[k] = lens[i].x, lensV[k] = lens[i].y;
+                        out.lensStratum[base + k] = uint16_t(lensStratum[i]);
+                    } else {
+                        lensU[k] = lensV[k] = 0;
+                    }
+                }
             } else {
                 // Time and lens strata of image stratum i, from permutations of their own.
                 // A frame without motion (or without a lens) skips the draws for times (lens
@@ -197,61 +248,51 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                     }
                     // (Lens strata stay shuffled: a dyadic pattern there would tie them to the
                     // time strata, and defocus alone was measured noisier with it.)
-                    if (dyadic && s.motion)
-                        dyadicStrata(s.nx, bayer, rng, timeStratum);
+                    if (dyadicStrata)
+                        dyadicStrata->draw(rng, timeStratum);
                     else if (dyadic)
                         rng.skip(2);
                 }
-                for (int i = 0; i < N; ++i) {
-                    int sx = i % s.nx, sy = i / s.nx;
-                    imageCell[i] = i;
-                    // (y's draw first: the order GCC gave the constructor's arguments, which have
-                    // none of their own, so the images stay what they were.)
-                    const float jy = jitter(), jx = jitter();
-                    image[i] = Vec2((sx + jx) / s.nx, (sy + jy) / s.ny);
-                    if (still) {
-                        rng.skip(stillSample);
-                        continue;
-                    }
-                    if (s.motion)
-                        times[i] = (timeStratum[i] + jitter()) / N;
-                    else
-                        rng.skip(skipped);
-                    if (s.lens) {
-                        int lx = lensStratum[i] % s.nx, ly = lensStratum[i] / s.nx;
+                for (int sy = 0, i = 0; sy < s.ny; ++sy)
+                    for (int sx = 0; sx < s.nx; ++sx, ++i) {
+                        const size_t k = size_t(s.motion ? timeStratum[i] : i);
+                        if (s.motion) out.imageOrder[base + size_t(i)] = uint16_t(timeStratum[i]);
+                        // (y's draw first: the order GCC gave the constructor's arguments,
+                        // which have none of their own, so the images stay what they were.)
                         const float jy = jitter(), jx = jitter();
-                        lens[i] = Vec2((lx + jx) / s.nx, (ly + jy) / s.ny);
-                    } else {
-                        rng.skip(2 * skipped);
+                        x[k] = float(px) + (float(sx) + jx) / nx;
+                        y[k] = float(py) + (float(sy) + jy) / ny;
+                        if (still) {
+                            rng.skip(stillSample);
+                            time[k] = s.shutterOpen, lensU[k] = lensV[k] = 0;
+                            continue;
+                        }
+                        if (s.motion) {
+                            time[k] =
+                                s.shutterOpen + duration * ((float(timeStratum[i]) + jitter()) / n);
+                        } else {
+                            rng.skip(skipped);
+                            time[k] = s.shutterOpen;
+                        }
+                        if (s.lens) {
+                            const int l = lensStratum[i];
+                            const int lx = pow2X ? l & (s.nx - 1) : l % s.nx,
+                                      ly = pow2X ? l >> shiftX : l / s.nx;
+                            const float jy = jitter(), jx = jitter();
+                            lensU[k] = (float(lx) + jx) / nx, lensV[k] = (float(ly) + jy) / ny;
+                            out.lensStratum[base + k] = uint16_t(l);
+                        } else {
+                            rng.skip(2 * skipped);
+                            lensU[k] = lensV[k] = 0;
+                        }
                     }
-                }
+                // (After every other draw of the pixel, as it always came.)
+                if (s.tiledTime && N == 1 && s.motion)
+                    time[0] = s.shutterOpen + duration * tiledTime(px, py, jitter());
             }
-            if (s.tiledTime && N == 1 && s.motion) {
-                static constexpr int bayer[16] = {0, 8,  2, 10, 12, 4, 14, 6,
-                                                  3, 11, 1, 9,  15, 7, 13, 5};
-                times[0] = (bayer[(py & 3) * 4 + (px & 3)] + jitter()) / 16;
-            }
-            if (s.lens) {
-                for (int i = 0; i < N; ++i) lensU[i] = lens[i].x, lensV[i] = lens[i].y;
-                concentricDisks(lensU.data(), lensV.data(), lensU.data(), lensV.data(), size_t(N));
-            }
-            size_t base = out.pixelIndex(px, py) * N;
-            for (int i = 0; i < N; ++i) {
-                // Stored at the index of its time stratum when times matter, else of its image
-                // stratum.
-                size_t k = base + (s.motion ? timeStratum[i] : imageCell[i]);
-                if (s.motion) out.imageOrder[base + imageCell[i]] = uint16_t(timeStratum[i]);
-                out.x[k] = px + image[i].x;
-                out.y[k] = py + image[i].y;
-                out.time[k] = s.motion ? s.shutterOpen + duration * times[i] : s.shutterOpen;
-                if (s.lens) {
-                    out.lensU[k] = lensU[i];
-                    out.lensV[k] = lensV[i];
-                    out.lensStratum[k] = uint16_t(lensStratum[i]);
-                } else {
-                    out.lensU[k] = out.lensV[k] = 0;
-                }
-            }
+            // The pixel's lens positions onto the disk, in place (point by point: the order
+            // they are stored in changes no value).
+            if (s.lens) concentricDisks(lensU, lensV, lensU, lensV, size_t(N));
         }
 }
 
