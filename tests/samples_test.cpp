@@ -249,3 +249,35 @@ TEST_CASE("the concentric map keeps its angles and radii to a few ulps, and the 
     CHECK(concentricDisk(0.5f, 0) == Vec2(0, -1));
     CHECK(concentricDisk(0, 0.5f) == Vec2(-1, 0));
 }
+
+TEST_CASE("the samples of every sampler setting keep their bits: a hash over all settings") {
+    // A change to how samples are made that changes no value keeps every image: this pins the
+    // values, so such a change shows whether it kept them (update the hash only when the
+    // samples are meant to change, and say so in the commit).
+    uint64_t h = 1469598103934665603ull;
+    auto mix = [&](const auto &v) {
+        const auto *p = reinterpret_cast<const unsigned char *>(v.data());
+        for (size_t i = 0; i < v.size() * sizeof(v[0]); ++i) h = (h ^ p[i]) * 1099511628211ull;
+        h ^= v.size();
+    };
+    SampleSet S;
+    for (SamplerKind kind : {SamplerKind::Stratified, SamplerKind::Sobol})
+        for (int nx : {1, 2, 3, 4, 8})
+            for (int ny : {1, 2, 4, 5})
+                for (int flags = 0; flags < 32; ++flags) {
+                    SampleSettings s;
+                    s.sampler = kind;
+                    s.nx = nx, s.ny = ny;
+                    s.jitter = flags & 1, s.motion = flags & 2, s.lens = flags & 4;
+                    s.tiledTime = flags & 8, s.batch = flags & 16 ? 1 : 0;
+                    s.shutterOpen = 0.25f, s.shutterClose = s.motion ? 0.75f : 0.25f;
+                    s.seed = 7, s.frame = 3;
+                    // Twice into the same set: what a set held before must not show through.
+                    for (int twice = 0; twice < 2; ++twice) {
+                        generateSamples(s, PixelRect{-3, 5, 9, 12}, S);
+                        mix(S.x), mix(S.y), mix(S.time), mix(S.lensU), mix(S.lensV);
+                        mix(S.lensStratum), mix(S.imageOrder);
+                    }
+                }
+    CHECK(h == 0xc3c2fee120d7debbu);
+}
