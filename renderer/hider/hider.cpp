@@ -224,7 +224,7 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     };
     // A sample that cannot be skipped goes on the list for the batched test (static
     // micropolygons: the corners are the same for every sample, or shift with its lens position).
-    std::vector<uint32_t> &todo = candidates_;
+    SampleList &todo = candidates_;
     todo.clear();
     auto gather = [&](size_t s) {
         if (!(earlyZ && zmin >= opaqueZ_[s])) todo.push_back(uint32_t(s));
@@ -232,14 +232,12 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     // Appends sampleOf(l) for the lanes l set in `lanes`, without a branch per lane (the lanes
     // kept are hard to predict): every lane is written, the kept ones are counted.
     auto append = [&](unsigned lanes, auto &&sampleOf) __attribute__((always_inline)) {
-        const size_t n = todo.size();
-        todo.resize(n + SampleLanes);
-        uint32_t *out = todo.data() + n;
+        uint32_t *out = todo.room(SampleLanes);
         for (size_t l = 0; l < SampleLanes; ++l) {
             *out = sampleOf(l);
             out += (lanes >> l) & 1;
         }
-        todo.resize(size_t(out - todo.data()));
+        todo.end(out);
     };
     // At most one gathered sample (common in shadow maps' tiny micropolygons) costs less through
     // the scalar test: true when it took them.
@@ -893,7 +891,7 @@ size_t Hider::bytes() const {
     return heapBytes(opaqueZ_) + heapBytes(secondZ_) + heapBytes(opaqueValues_) +
            heapBytes(pixelMax_) + heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) +
            heapBytes(firstFragment_) + heapBytes(fragments_) + heapBytes(fragmentValues_) +
-           results_.bytes() + heapBytes(candidates_) + lensBins_.bytes() + strataBytes;
+           results_.bytes() + heapBytes(candidates_.storage()) + lensBins_.bytes() + strataBytes;
 }
 
 }  // namespace penumbra

@@ -123,7 +123,29 @@ class Hider {
     SampleResults results_;
     HiderCounters counters_;
     std::vector<float> scratch_;
-    std::vector<uint32_t> candidates_;  // a micropolygon's samples for the batched test
+    // A micropolygon's samples for the batched test: appended lanes at a time without
+    // initialising what is then written (std::vector::resize would, per batch).
+    class SampleList {
+      public:
+        void clear() { size_ = 0; }
+        size_t size() const { return size_; }
+        bool empty() const { return size_ == 0; }
+        uint32_t operator[](size_t i) const { return storage_[i]; }
+        void push_back(uint32_t s) { *room(1) = s, ++size_; }
+        // Where n more go; end(p) then keeps those before p.
+        uint32_t *room(size_t n) {
+            if (size_ + n > storage_.size())
+                storage_.resize(std::max(size_ + n, 2 * storage_.size()));
+            return storage_.data() + size_;
+        }
+        void end(const uint32_t *p) { size_ = size_t(p - storage_.data()); }
+        const std::vector<uint32_t> &storage() const { return storage_; }
+
+      private:
+        std::vector<uint32_t> storage_;
+        size_t size_ = 0;
+    };
+    SampleList candidates_;
     LensBins lensBins_;
     // A moving grid's: per pair of time strata, its samples binned and each vertex's bound.
     std::vector<LensBins> strataBins_;

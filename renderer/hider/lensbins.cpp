@@ -20,10 +20,14 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     const float rx = sx * reach + margin, ry = sy * reach + margin;
     const float reachLoX = float(S.rect.x0) - rx - 1, reachHiX = float(S.rect.x1) + rx + 1;
     const float reachLoY = float(S.rect.y0) - ry - 1, reachHiY = float(S.rect.y1) + ry + 1;
-    x0 = int(std::floor(std::max(bound.lo.x - lx, reachLoX)));
-    y0 = int(std::floor(std::max(bound.lo.y - ly, reachLoY)));
-    width = std::max(0, int(std::floor(std::min(bound.hi.x + lx, reachHiX))) - x0 + 1);
-    height = std::max(0, int(std::floor(std::min(bound.hi.y + ly, reachHiY))) - y0 + 1);
+    // Half-pixel cells when a pixel holds enough samples to fill them (a micropolygon of about a
+    // pixel then searches fewer samples); scaling by two is exact, so cells split no rounding.
+    perPixel = count >= 16 ? 2 : 1;
+    const float k = float(perPixel);
+    x0 = int(std::floor(std::max(bound.lo.x - lx, reachLoX) * k));
+    y0 = int(std::floor(std::max(bound.lo.y - ly, reachLoY) * k));
+    width = std::max(0, int(std::floor(std::min(bound.hi.x + lx, reachHiX) * k)) - x0 + 1);
+    height = std::max(0, int(std::floor(std::min(bound.hi.y + ly, reachHiY) * k)) - y0 + 1);
     const int px0 = std::max(S.rect.x0, int(std::floor(bound.lo.x - lx - rx))),
               px1 = std::min(S.rect.x1 - 1, int(std::floor(bound.hi.x + lx + rx)));
     const int py0 = std::max(S.rect.y0, int(std::floor(bound.lo.y - ly - ry))),
@@ -55,29 +59,31 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
             if (lanes) {
                 // The scalar loop's operations, lanes at once; the cell index is exact in float.
                 const auto outside = FloatBatch(float(none));
-                for (int k = 0; k < count; k += int(SampleLanes)) {
-                    const FloatBatch cx = xsimd::floor(FloatBatch::load_unaligned(xs + k) -
-                                                       FloatBatch::load_unaligned(us + k) *
-                                                           FloatBatch(scaleX) * FloatBatch(mid)) -
+                for (int j = 0; j < count; j += int(SampleLanes)) {
+                    const FloatBatch cx = xsimd::floor((FloatBatch::load_unaligned(xs + j) -
+                                                        FloatBatch::load_unaligned(us + j) *
+                                                            FloatBatch(scaleX) * FloatBatch(mid)) *
+                                                       FloatBatch(k)) -
                                           FloatBatch(fx0),
-                                     cy = xsimd::floor(FloatBatch::load_unaligned(ys + k) -
-                                                       FloatBatch::load_unaligned(vs + k) *
-                                                           FloatBatch(scaleY) * FloatBatch(mid)) -
+                                     cy = xsimd::floor((FloatBatch::load_unaligned(ys + j) -
+                                                        FloatBatch::load_unaligned(vs + j) *
+                                                            FloatBatch(scaleY) * FloatBatch(mid)) *
+                                                       FloatBatch(k)) -
                                           FloatBatch(fy0);
                     const auto in = (cx >= FloatBatch(0.0f)) & (cx < FloatBatch(fw)) &
                                     (cy >= FloatBatch(0.0f)) & (cy < FloatBatch(fh));
                     xsimd::to_int(xsimd::select(in, cy * FloatBatch(fw) + cx, outside))
-                        .store_unaligned(reinterpret_cast<int32_t *>(cellOf + i + size_t(k)));
+                        .store_unaligned(reinterpret_cast<int32_t *>(cellOf + i + size_t(j)));
                 }
-                for (int k = 0; k < count; ++k) ++count_[cellOf[i + size_t(k)]];
+                for (int j = 0; j < count; ++j) ++count_[cellOf[i + size_t(j)]];
                 continue;
             }
-            for (int k = 0; k < count; ++k) {
-                const float cx = std::floor(xs[k] - us[k] * scaleX * mid) - fx0,
-                            cy = std::floor(ys[k] - vs[k] * scaleY * mid) - fy0;
+            for (int j = 0; j < count; ++j) {
+                const float cx = std::floor((xs[j] - us[j] * scaleX * mid) * k) - fx0,
+                            cy = std::floor((ys[j] - vs[j] * scaleY * mid) * k) - fy0;
                 const bool in = cx >= 0 && cx < fw && cy >= 0 && cy < fh;
                 const uint32_t c = in ? uint32_t(cy) * w + uint32_t(cx) : none;
-                cellOf[i + size_t(k)] = c;
+                cellOf[i + size_t(j)] = c;
                 ++count_[c];
             }
         }

@@ -19,13 +19,15 @@ namespace penumbra {
 // by that position at the grid's middle weight `wmid`: a micropolygon whose weights lie within
 // d of wmid is seen only by samples binned within lensScale * d of its own bound.
 struct LensBins {
-    // Per binned sample, cell by cell (cells row by row, a pixel of the shifted positions each):
+    // Per binned sample, cell by cell (cells row by row, a pixel or half a pixel of the shifted
+    // positions each):
     // its index in the set, its pixel (x | y << 16, from the set's corner), raster position and
     // lens offset times lensScale. Padded past the end, so batches of lanes may read on.
     std::vector<uint32_t> index, pixel;
     std::vector<float> x, y, u, v;
     std::vector<uint32_t> start;                // per cell, its first sample; one more, the end
-    int x0 = 0, y0 = 0, width = 0, height = 0;  // the cells' corner and count
+    int x0 = 0, y0 = 0, width = 0, height = 0;  // the cells' corner and count, in cells
+    int perPixel = 1;                           // cells per pixel along x and y
     float wmid = 0;
     float margin = 0;  // raster distance that covers rounding in the shifted positions
 
@@ -46,10 +48,11 @@ struct LensBins {
     template <typename Visit>
     void forRuns(const Bounds2f &b, float dx, float dy, Visit &&visit) const {
         dx += margin, dy += margin;
-        const int cx0 = std::max(0, int(std::floor(b.lo.x - dx)) - x0),
-                  cx1 = std::min(width - 1, int(std::floor(b.hi.x + dx)) - x0);
-        const int cy0 = std::max(0, int(std::floor(b.lo.y - dy)) - y0),
-                  cy1 = std::min(height - 1, int(std::floor(b.hi.y + dy)) - y0);
+        const float k = float(perPixel);
+        const int cx0 = std::max(0, int(std::floor((b.lo.x - dx) * k)) - x0),
+                  cx1 = std::min(width - 1, int(std::floor((b.hi.x + dx) * k)) - x0);
+        const int cy0 = std::max(0, int(std::floor((b.lo.y - dy) * k)) - y0),
+                  cy1 = std::min(height - 1, int(std::floor((b.hi.y + dy) * k)) - y0);
         if (cx0 > cx1) return;
         for (int cy = cy0; cy <= cy1; ++cy) {
             const size_t row = size_t(cy) * size_t(width);
