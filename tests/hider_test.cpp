@@ -385,3 +385,50 @@ TEST_CASE(
                 CHECK(differ == 0);
             }
 }
+
+TEST_CASE("a still grid among time-ordered samples sees the same through rows of image strata") {
+    // In a frame with motion blur the samples are stored by time stratum; a still grid reads
+    // rows of image strata from the set's copies in image order (imageX, imageY), each lane
+    // naming its sample through imageOrder. Without the copies it takes the strata one by one:
+    // both see the same, to the bit, with the same number of tests, opaque and transparent.
+    Rng rng(13);
+    for (int n : {4, 3}) {  // 4x4: rows of four lanes; 3x3 never has the copies used
+        const SampleSet rows = test::makeSamples(40, 32, n, true, false, uint64_t(n));
+        SampleSet single = rows;
+        single.imageX.clear(), single.imageY.clear();
+        CHECK(rows.imageX.size() == rows.size());
+        const int nu = 14, nv = 11;
+        std::vector<Vec3> P;
+        std::vector<Color> Ci, Oi;
+        const Vec2 origin(2 + 6 * rng.uniform(), 1 + 6 * rng.uniform());
+        for (int j = 0; j <= nv; ++j)
+            for (int i = 0; i <= nu; ++i) {
+                P.push_back(Vec3(origin.x + 2.1f * i + 0.4f * rng.uniform(),
+                                 origin.y + 2.3f * j + 0.4f * rng.uniform(),
+                                 2 + 0.5f * rng.uniform()));
+                Ci.push_back(Color(rng.uniform(), rng.uniform(), rng.uniform()));
+                Oi.push_back(Color(j < nv / 2 ? 1.0f : 0.6f));
+            }
+        MicroGrid g;
+        g.nu = nu, g.nv = nv;
+        g.positions = {P.data()};
+        g.Ci = Ci.data(), g.Oi = Oi.data();
+        g.smooth = true;
+        HiderSettings hs;
+        Hider a(hs, rows), b(hs, single);
+        for (int pass = 0; pass < 2; ++pass) {  // twice: the second meets the first's depths
+            a.insert(g), b.insert(g);
+            for (Vec3 &p : P) p.z -= 0.25f;
+        }
+        a.resolve(), b.resolve();
+        INFO("n " << n);
+        CHECK(a.counters().sampleTests == b.counters().sampleTests);
+        CHECK(a.counters().sampleHits == b.counters().sampleHits);
+        CHECK(a.counters().sampleHits > 1000);
+        int differ = 0;
+        for (size_t s = 0; s < rows.size(); ++s)
+            differ += !(a.alpha(s) == b.alpha(s) && a.depth(s) == b.depth(s) &&
+                        std::equal(a.color(s), a.color(s) + 3, b.color(s)));
+        CHECK(differ == 0);
+    }
+}

@@ -87,7 +87,7 @@ float Hider::occlusionDepth(const Bounds2f &raster) {
     return farthest;
 }
 
-template <bool Moving, bool Lens, bool Binned>
+template <bool Moving, bool Lens, bool Binned, bool ImageCopies>
 void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
     const int row = g.nu + 1;
     const int idx[4] = {j * row + i, j * row + i + 1, (j + 1) * row + i, (j + 1) * row + i + 1};
@@ -606,17 +606,33 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
             if (in) coverLanes(inverse, z, x, y, in, sampleOf);
         };
         const int nx = S.nx, ny = S.ny;
-        // A row of 4 strata is one batch when samples are stored in image order: the bound and
-        // early-z tests of the scalar path lane by lane, then the test of the lanes kept.
-        const bool rowBatches = !S.timeOrdered && nx == int(SampleLanes);
+        // A row of 4 strata is one batch: the bound and early-z tests of the scalar path lane by
+        // lane, then the test of the lanes kept. Samples stored in time order are read in image
+        // order from their copies (imageX, imageY), each lane naming its sample by imageOrder.
+        constexpr bool timeOrdered = ImageCopies;
+        const bool rowBatches = ImageCopies || (!S.timeOrdered && nx == int(SampleLanes));
         const FloatBatch loX(box.lo.x), hiX(box.hi.x), loY(box.lo.y), hiY(box.hi.y);
-        auto testRow = [&](size_t row, int sx0, int sx1) {
-            const FloatBatch x = FloatBatch::load_unaligned(&S.x[row]),
-                             y = FloatBatch::load_unaligned(&S.y[row]);
+        auto testRow = [&](size_t base, size_t row, int sx0, int sx1) {
+            const float *xs = timeOrdered ? &S.imageX[row] : &S.x[row],
+                        *ys = timeOrdered ? &S.imageY[row] : &S.y[row];
+            [[maybe_unused]] const uint16_t *order = timeOrdered ? &S.imageOrder[row] : nullptr;
+            const FloatBatch x = FloatBatch::load_unaligned(xs), y = FloatBatch::load_unaligned(ys);
             auto keep = (x >= loX) & (x <= hiX) & (y >= loY) & (y <= hiY);
-            if (earlyZ) keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[row]));
+            if (earlyZ) {
+                if constexpr (timeOrdered) {
+                    alignas(xsimd::default_arch::alignment()) float z[SampleLanes];
+                    for (size_t l = 0; l < SampleLanes; ++l) z[l] = opaqueZ_[base + order[l]];
+                    keep = keep & !(nearest >= FloatBatch::load_aligned(z));
+                } else {
+                    keep = keep & !(nearest >= FloatBatch::load_unaligned(&opaqueZ_[row]));
+                }
+            }
             unsigned lanes = laneMask(keep) & ((2u << sx1) - 1) & ~((1u << sx0) - 1);
-            if (lanes) testLanes(x, y, lanes, [&](unsigned l) { return row + l; });
+            if (!lanes) return;
+            if constexpr (timeOrdered)
+                testLanes(x, y, lanes, [&](unsigned l) { return base + order[l]; });
+            else
+                testLanes(x, y, lanes, [&](unsigned l) { return row + l; });
         };
         for (int py = y0; py <= y1; ++py) {
             int sy0 = std::clamp(int((box.lo.y - py) * ny), 0, ny - 1);
@@ -627,7 +643,8 @@ void Hider::insertMicropolygon(const MicroGrid &g, int i, int j) {
                 if (!S.isActive(S.pixelIndex(px, py))) continue;
                 size_t base = S.pixelIndex(px, py) * N;
                 if (rowBatches) {
-                    for (int sy = sy0; sy <= sy1; ++sy) testRow(base + size_t(sy) * nx, sx0, sx1);
+                    for (int sy = sy0; sy <= sy1; ++sy)
+                        testRow(base, base + size_t(sy) * nx, sx0, sx1);
                     continue;
                 }
                 for (int sy = sy0; sy <= sy1; ++sy)
@@ -842,6 +859,9 @@ void Hider::insert(const MicroGrid &g) {
         each([&](int i, int j) { insertMicropolygon<false, true, true>(g, i, j); });
     else if (lens)
         each([&](int i, int j) { insertMicropolygon<false, true, false>(g, i, j); });
+    else if (samples_.timeOrdered && samples_.nx == int(SampleLanes) &&
+             samples_.imageX.size() == samples_.size())
+        each([&](int i, int j) { insertMicropolygon<false, false, false, true>(g, i, j); });
     else
         each([&](int i, int j) { insertMicropolygon<false, false, false>(g, i, j); });
 }

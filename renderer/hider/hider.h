@@ -97,7 +97,9 @@ class Hider {
     };
     void store(size_t sample, float z, const float *values, bool opaque, bool matte);
     // Binned: the grid's samples are binned (lensBins_ or strataBins_) instead of searched.
-    template <bool Moving, bool Lens, bool Binned>
+    // ImageCopies: a static micropolygon among time-ordered samples reads rows of image strata
+    // from the set's copies in image order.
+    template <bool Moving, bool Lens, bool Binned, bool ImageCopies = false>
     void insertMicropolygon(const MicroGrid &g, int i, int j);
     // Bins the samples for a static grid seen through the lens, when that costs less than
     // searching each micropolygon's circle of confusion: true when it did.

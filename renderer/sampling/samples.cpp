@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <bit>
 #include <numeric>
-#include <optional>
 
 #include <xsimd/xsimd.hpp>
 
@@ -153,6 +152,9 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
         out.lensStratum.resize(s.lens ? total : 0);
         out.imageOrder.resize(s.motion ? total : 0);
     }
+    // (Through a lens the hider tests static micropolygons by lens position instead.)
+    const bool imageCopies = s.motion && !s.lens;
+    out.imageX.resize(imageCopies ? total : 0), out.imageY.resize(imageCopies ? total : 0);
     std::vector<int> timeStratum(N), lensStratum(N);
     float duration = s.shutterClose - s.shutterOpen;
     int bits = 0;
@@ -163,8 +165,7 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
     std::vector<int> imageCell(sobol ? N : 0);
     // Square powers of two take dyadic strata (see DyadicStrata); others shuffle independently.
     bool dyadic = s.nx == s.ny && s.nx > 1 && (s.nx & (s.nx - 1)) == 0;
-    const std::optional<DyadicStrata> dyadicStrata =
-        dyadic && s.motion && !sobol ? std::optional<DyadicStrata>(s.nx) : std::nullopt;
+    const DyadicStrata dyadicStrata(dyadic && s.motion && !sobol ? s.nx : 0);  // n 0: none
     // A still pinhole frame skips all of a pixel's shuffle draws in one jump, and each sample's
     // time and lens draws in another (the per-pixel generators share one stream).
     const bool still = !s.motion && !s.lens;
@@ -248,8 +249,8 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
                     }
                     // (Lens strata stay shuffled: a dyadic pattern there would tie them to the
                     // time strata, and defocus alone was measured noisier with it.)
-                    if (dyadicStrata)
-                        dyadicStrata->draw(rng, timeStratum);
+                    if (dyadicStrata.n > 0)
+                        dyadicStrata.draw(rng, timeStratum);
                     else if (dyadic)
                         rng.skip(2);
                 }
@@ -293,6 +294,11 @@ void generateSamples(const SampleSettings &s, const PixelRect &rect, SampleSet &
             // The pixel's lens positions onto the disk, in place (point by point: the order
             // they are stored in changes no value).
             if (s.lens) concentricDisks(lensU, lensV, lensU, lensV, size_t(N));
+            if (imageCopies)
+                for (size_t i = 0; i < size_t(N); ++i) {
+                    const size_t k = out.imageOrder[base + i];
+                    out.imageX[base + i] = x[k], out.imageY[base + i] = y[k];
+                }
         }
 }
 

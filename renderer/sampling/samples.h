@@ -52,8 +52,10 @@ struct SampleSet {
     // Per sample, which lens stratum it holds (the hider bounds each sample by its own lens
     // position; this says the positions are stratified).
     std::vector<uint16_t> lensStratum;
-    // With time order: per pixel, the sample in each image stratum (row by row).
+    // With time order: per pixel, the sample in each image stratum (row by row), and its x and
+    // y in that order (a static micropolygon's hider tests a row of strata lanes at once).
     std::vector<uint16_t> imageOrder;
+    std::vector<float> imageX, imageY;
     size_t pixelIndex(int px, int py) const {
         return size_t(py - rect.y0) * rect.width() + size_t(px - rect.x0);
     }
@@ -61,7 +63,8 @@ struct SampleSet {
     bool isActive(size_t pixel) const { return active.empty() || active[pixel]; }
     size_t bytes() const {
         return heapBytes(active) + heapBytes(x) + heapBytes(y) + heapBytes(time) +
-               heapBytes(lensU) + heapBytes(lensV) + heapBytes(lensStratum) + heapBytes(imageOrder);
+               heapBytes(lensU) + heapBytes(lensV) + heapBytes(lensStratum) +
+               heapBytes(imageOrder) + heapBytes(imageX) + heapBytes(imageY);
     }
 };
 
