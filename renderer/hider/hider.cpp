@@ -35,7 +35,7 @@ Hider::Hider(const HiderSettings &settings, const SampleSet &samples)
     pixelMax_.assign(n / size_t(std::max(samples.perPixel, 1)), Infinity);
     pixelDirty_.assign(pixelMax_.size(), 0);
     if (settings.depthFilter == DepthFilter::Midpoint) secondZ_.assign(n, Infinity);
-    opaqueValues_.assign(n * stride_, 0.0f);
+    opaqueValues_ = std::make_unique_for_overwrite<float[]>(n * size_t(stride_));
     opaqueMatte_.assign(n, 0);
     firstFragment_.assign(n, -1);
     scratch_.resize(stride_);
@@ -47,7 +47,7 @@ void Hider::store(size_t s, float z, const float *values, bool opaque, bool matt
             pixelDirty_[s / size_t(samples_.perPixel)] = 1;
             if (!secondZ_.empty()) secondZ_[s] = opaqueZ_[s];
             opaqueZ_[s] = z;
-            std::copy(values, values + stride_, &opaqueValues_[s * stride_]);
+            std::copy(values, values + stride_, &opaqueValues_[s * size_t(stride_)]);
             opaqueMatte_[s] = matte;
         } else if (!secondZ_.empty() && z < secondZ_[s]) {
             secondZ_[s] = z;
@@ -892,7 +892,7 @@ void Hider::resolve() {
                 add(&fragmentValues_[fr.values], fr.matte);
             }
         }
-        if (!std::isinf(opaqueZ_[s])) add(&opaqueValues_[s * stride_], opaqueMatte_[s]);
+        if (!std::isinf(opaqueZ_[s])) add(&opaqueValues_[s * size_t(stride_)], opaqueMatte_[s]);
         results_.color[3 * s] = out.C.x, results_.color[3 * s + 1] = out.C.y;
         results_.color[3 * s + 2] = out.C.z;
         results_.alpha[s] = out.alpha();
@@ -908,10 +908,11 @@ void Hider::resolve() {
 size_t Hider::bytes() const {
     size_t strataBytes = heapBytes(strataVertexBounds_) + heapBytes(strataPositions_);
     for (const LensBins &b : strataBins_) strataBytes += b.bytes();
-    return heapBytes(opaqueZ_) + heapBytes(secondZ_) + heapBytes(opaqueValues_) +
-           heapBytes(pixelMax_) + heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) +
-           heapBytes(firstFragment_) + heapBytes(fragments_) + heapBytes(fragmentValues_) +
-           results_.bytes() + heapBytes(candidates_.storage()) + lensBins_.bytes() + strataBytes;
+    return heapBytes(opaqueZ_) + heapBytes(secondZ_) +
+           opaqueZ_.size() * size_t(stride_) * sizeof(float) + heapBytes(pixelMax_) +
+           heapBytes(pixelDirty_) + heapBytes(opaqueMatte_) + heapBytes(firstFragment_) +
+           heapBytes(fragments_) + heapBytes(fragmentValues_) + results_.bytes() +
+           heapBytes(candidates_.storage()) + lensBins_.bytes() + strataBytes;
 }
 
 }  // namespace penumbra

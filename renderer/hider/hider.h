@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "renderer/hider/depthfilter.h"
@@ -115,7 +116,10 @@ class Hider {
     const SampleSet &samples_;
     int channels_;
     int stride_;  // values per sample: Ci, Oi, channels
-    std::vector<float> opaqueZ_, secondZ_, opaqueValues_;
+    std::vector<float> opaqueZ_, secondZ_;
+    // Per sample, the values of its nearest opaque hit: written with its depth and read only
+    // where a depth was, so never cleared (a bucket's are about half a megabyte).
+    std::unique_ptr<float[]> opaqueValues_;
     std::vector<float> pixelMax_;  // per pixel: the farthest opaque depth of its samples
     std::vector<uint8_t> pixelDirty_;
     std::vector<uint8_t> opaqueMatte_;
