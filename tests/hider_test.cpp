@@ -239,6 +239,36 @@ TEST_CASE("samples are binned only in sets whose pixels the bins can pack") {
     CHECK(!LensBins::fits(S));
 }
 
+TEST_CASE(
+    "lens bins hold every sample once: half-pixel cells unless they would swamp the samples") {
+    // Bins over the whole set at one lens weight: every sample lands in exactly one cell, and
+    // the cells are half a pixel when 16 samples a pixel fill them; a circle of confusion much
+    // wider than the set spreads its samples over so many cells that whole pixels are kept.
+    const SampleSet S = test::makeSamples(24, 20, 4, false, true, 3);
+    for (float scale : {3.0f, 400.0f}) {
+        const float w = 0.5f;  // the lens weight: shifts up to scale * w pixels
+        const Bounds2f all{Vec2(-scale * w, -scale * w), Vec2(24 + scale * w, 20 + scale * w)};
+        LensBins B;
+        B.build(S, all, w, w, scale, scale, 0, S.perPixel);
+        INFO("scale " << scale);
+        CHECK(B.perPixel == (scale < 10 ? 2 : 1));
+        CHECK(B.start.size() == size_t(B.width) * size_t(B.height) + 1);
+        CHECK(B.start.back() == S.size());
+        std::vector<int> seen(S.size(), 0);
+        for (size_t c = 0; c + 1 < B.start.size(); ++c)
+            for (uint32_t i = B.start[c]; i < B.start[c + 1]; ++i) {
+                ++seen[B.index[i]];
+                // In the cell its shifted position falls in.
+                const size_t s = B.index[i];
+                const float k = float(B.perPixel);
+                const int cx = int(std::floor((S.x[s] - S.lensU[s] * scale * w) * k)) - B.x0,
+                          cy = int(std::floor((S.y[s] - S.lensV[s] * scale * w) * k)) - B.y0;
+                CHECK(size_t(cy) * size_t(B.width) + size_t(cx) == c);
+            }
+        CHECK(std::count(seen.begin(), seen.end(), 1) == long(S.size()));
+    }
+}
+
 TEST_CASE("a defocused grid's binned samples see what its micropolygons one at a time see") {
     // A grid large enough, and defocused enough, that its samples are binned through the lens;
     // the same micropolygons inserted one by one search their circles of confusion instead.

@@ -20,31 +20,39 @@ void LensBins::build(const SampleSet &S, const Bounds2f &bound, float wlo, float
     const float rx = sx * reach + margin, ry = sy * reach + margin;
     const float reachLoX = float(S.rect.x0) - rx - 1, reachHiX = float(S.rect.x1) + rx + 1;
     const float reachLoY = float(S.rect.y0) - ry - 1, reachHiY = float(S.rect.y1) + ry + 1;
-    // Half-pixel cells when a pixel holds enough samples to fill them (a micropolygon of about a
-    // pixel then searches fewer samples); scaling by two is exact, so cells split no rounding.
-    perPixel = count >= 16 ? 2 : 1;
-    const float k = float(perPixel);
-    x0 = int(std::floor(std::max(bound.lo.x - lx, reachLoX) * k));
-    y0 = int(std::floor(std::max(bound.lo.y - ly, reachLoY) * k));
-    width = std::max(0, int(std::floor(std::min(bound.hi.x + lx, reachHiX) * k)) - x0 + 1);
-    height = std::max(0, int(std::floor(std::min(bound.hi.y + ly, reachHiY) * k)) - y0 + 1);
     const int px0 = std::max(S.rect.x0, int(std::floor(bound.lo.x - lx - rx))),
               px1 = std::min(S.rect.x1 - 1, int(std::floor(bound.hi.x + lx + rx)));
     const int py0 = std::max(S.rect.y0, int(std::floor(bound.lo.y - ly - ry))),
               py1 = std::min(S.rect.y1 - 1, int(std::floor(bound.hi.y + ly + ry)));
+    const size_t pixels = size_t(std::max(0, px1 - px0 + 1)) * size_t(std::max(0, py1 - py0 + 1));
+    auto place = [&](int k) {
+        perPixel = k;
+        x0 = int(std::floor(std::max(bound.lo.x - lx, reachLoX) * float(k)));
+        y0 = int(std::floor(std::max(bound.lo.y - ly, reachLoY) * float(k)));
+        width =
+            std::max(0, int(std::floor(std::min(bound.hi.x + lx, reachHiX) * float(k))) - x0 + 1);
+        height =
+            std::max(0, int(std::floor(std::min(bound.hi.y + ly, reachHiY) * float(k))) - y0 + 1);
+    };
+    // Half-pixel cells when a pixel holds enough samples to fill them (a micropolygon of about a
+    // pixel then searches fewer samples), unless they would outnumber the samples (a wide circle
+    // of confusion spreads a few pixels' samples over many cells). Scaling by two is exact, so
+    // cells split no rounding.
+    place(1);
+    if (count >= 16 && size_t(width) * size_t(height) * 4 <= pixels * size_t(count)) place(2);
     const size_t cells = size_t(width) * size_t(height);
     // One count more than the cells': candidates that fall in none count there (cell `cells`),
     // so that neither pass branches on whether a sample lands.
     start.assign(cells + 2, 0);
     const int N = S.perPixel;
-    const size_t pixelsX = size_t(std::max(0, px1 - px0 + 1)),
-                 candidates = cells ? pixelsX * size_t(std::max(0, py1 - py0 + 1)) * count : 0;
+    const size_t candidates = cells ? pixels * size_t(count) : 0;
     // Each candidate's cell, counted per cell; then placed cell by cell. (Locals and raw pointers
     // throughout: a store through a uint32_t could alias the int members and the set's data.)
     const uint32_t none = uint32_t(cells);
     cell_.resize(candidates);
     uint32_t *const cellOf = cell_.data(), *const count_ = start.data() + 1;
-    const float fx0 = float(x0), fy0 = float(y0), fw = float(width), fh = float(height), mid = wmid;
+    const float fx0 = float(x0), fy0 = float(y0), fw = float(width), fh = float(height), mid = wmid,
+                k = float(perPixel);
     const uint32_t w = uint32_t(width);
     const float *const Sx = S.x.data(), *const Sy = S.y.data(), *const Su = S.lensU.data(),
                        *const Sv = S.lensV.data();
