@@ -143,6 +143,33 @@ TEST_CASE("the image library plugin loads only for what needs it, and its absenc
     CHECK(found.err.find("warning") == std::string::npos);
 }
 
+TEST_CASE("a run that loads the image plugin exits cleanly whatever its directory's name") {
+    // The name's length moves the stack and the TLS blocks. In a sanitized build LeakSanitizer
+    // took a dynamic TLS block of the plugin's libraries for an old glibc's at some layouts and
+    // died in its leak check (google/sanitizers#1322: exit 1 from 8 characters up on one
+    // machine); penumbra's main turns that tracking off. Here the texture loads the plugin.
+    const std::string tex = std::string(PENUMBRA_SOURCE_DIR) + "/scenes/textures/checker.tif";
+    const std::string rib =
+        "Format 32 24 1\nDisplay \"tex.exr\" \"openexr\" \"rgba\"\n"
+        "Projection \"perspective\"\nTranslate 0 0 3\nWorldBegin\n"
+        "Surface \"paintedplastic\" \"texturename\" \"" +
+        tex + "\"\nSphere 1 -1 1 360\nWorldEnd\n";
+    for (int length : {1, 9, 17, 25, 33, 41}) {
+        const fs::path dir = scratch() / std::string(size_t(length), 'd');
+        fs::create_directories(dir);
+        std::ofstream(dir / "in.rib") << rib;
+        const std::string cmd = "cd " + dir.string() + " && " + PENUMBRA_BINARY +
+                                " --quiet in.rib 2> err.txt > out.txt";
+        const int status = std::system(cmd.c_str());
+        std::ifstream errFile(dir / "err.txt");
+        const std::string err((std::istreambuf_iterator<char>(errFile)), {});
+        INFO("length " << length << ": " << err);
+        CHECK(WEXITSTATUS(status) == 0);
+        CHECK(err.empty());
+        CHECK(fs::exists(dir / "tex.exr"));
+    }
+}
+
 TEST_CASE(
     "bad input: exit 1, a FILE:LINE error, the frame before it kept, the broken one "
     "writes nothing, and --validate-first writes neither") {
