@@ -334,6 +334,34 @@ TEST_CASE("a defocused grid's binned samples see what its micropolygons one at a
 }
 
 TEST_CASE(
+    "a defocused grid nearly at the eye searches rather than binning into millions of cells") {
+    // Its lens weights reach -1/z: circles of confusion of 10^5 pixels, and bins over the set
+    // shifted that far would need some 10^10 cells. It searches instead, and is still seen.
+    const SampleSet S = test::makeSamples(16, 16, 4, false, true, 5);
+    HiderSettings hs;
+    hs.depthOfField = true;
+    hs.invFocalDistance = 0.5f;
+    hs.lensScaleX = hs.lensScaleY = 20;
+    const int nu = 8, nv = 8;
+    std::vector<Vec3> P;
+    std::vector<Color> Ci, Oi;
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i <= nu; ++i) {
+            P.push_back(Vec3(2.0f * i, 2.0f * j, i + j == 0 ? 1e-4f : 2.0f));
+            Ci.push_back(Color(0.5f)), Oi.push_back(Color(1.0f));
+        }
+    MicroGrid g;
+    g.nu = nu, g.nv = nv;
+    g.positions = {P.data()};
+    g.Ci = Ci.data(), g.Oi = Oi.data();
+    Hider h(hs, S);
+    h.insert(g);
+    h.resolve();
+    CHECK(h.counters().lensBinnedGrids == 0);
+    CHECK(h.counters().sampleHits > 1000);
+}
+
+TEST_CASE(
     "a moving grid's samples binned by time stratum see what its micropolygons one at a time see") {
     // A grid moving far (and through the lens) has its samples binned per pair of time strata,
     // each vertex bounded over each stratum; one-micropolygon grids search their intervals.

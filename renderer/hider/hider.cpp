@@ -720,7 +720,12 @@ bool Hider::binThroughLens(const MicroGrid &g) {
     const float micropolygons = float(g.nu) * float(g.nv);
     const float searched = micropolygons * (2 * coc + 2) * (2 * coc + 2),
                 near = micropolygons * (2 * spread + 3) * (2 * spread + 3);
-    if (!(binned + near < searched)) return false;
+    // The bins' cells (whole pixels at most): the bound widened by the spread, within the set
+    // shifted by its circles of confusion. A grid nearly at the eye would need millions.
+    const float cells =
+        (std::min(bound.hi.x - bound.lo.x + 2 * spread, float(S.rect.width()) + 2 * coc) + 3) *
+        (std::min(bound.hi.y - bound.lo.y + 2 * spread, float(S.rect.height()) + 2 * coc) + 3);
+    if (!(binned + near < searched && cells < MaxLensCells)) return false;
     lensBins_.build(S, bound, wlo, whi, settings_.lensScaleX, settings_.lensScaleY, 0, S.perPixel);
     ++counters_.lensBinnedGrids;
     return true;
@@ -804,7 +809,13 @@ bool Hider::binMoving(const MicroGrid &g) {
                              (q + 1) * float(vertices) * 4;
         // Micropolygons of several pixels (coarse dicing of fast motion) search well as they are,
         // unless the lens blurs them more.
-        if (!((m <= 2 || m < coc) && binned + near < searched)) return false;
+        // (A stratum's cells: the grid's bound over it widened by the spread, as for a still
+        // grid.)
+        const float cells =
+            (std::min(size.x + motion.x / q + 2 * spread, float(S.rect.width()) + 2 * coc) + 3) *
+            (std::min(size.y + motion.y / q + 2 * spread, float(S.rect.height()) + 2 * coc) + 3);
+        if (!((m <= 2 || m < coc) && binned + near < searched && cells < MaxLensCells))
+            return false;
     }
     strata_ = slots;
     strataVertexBounds_.resize(size_t(slots) * vertices);

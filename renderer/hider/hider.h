@@ -153,6 +153,7 @@ class Hider {
     };
     SampleList candidates_;
     LensBins lensBins_;
+    static constexpr float MaxLensCells = 1 << 20;  // bins of more cells search instead
     // A moving grid's: per pair of time strata, its samples binned and each vertex's bound.
     std::vector<LensBins> strataBins_;
     std::vector<Bounds2f> strataVertexBounds_;

@@ -20,9 +20,9 @@ namespace penumbra {
 // d of wmid is seen only by samples binned within lensScale * d of its own bound.
 struct LensBins {
     // Per binned sample, cell by cell (cells row by row, a pixel or half a pixel of the shifted
-    // positions each):
-    // its index in the set, its pixel (x | y << 16, from the set's corner), raster position and
-    // lens offset times lensScale. Padded past the end, so batches of lanes may read on.
+    // positions each): its index in the set, its pixel (x | y << 16, from the set's corner),
+    // raster position and lens offset times lensScale. Padded past the end, so batches of lanes
+    // may read on.
     std::vector<uint32_t> index, pixel;
     std::vector<float> x, y, u, v;
     std::vector<uint32_t> start;                // per cell, its first sample; one more, the end
