@@ -2,6 +2,7 @@
 // values) and a sample set; read coverage, depth and composited values per sample.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
