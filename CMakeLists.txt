@@ -58,6 +58,9 @@ find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 # OpenSubdiv's CMake config names static libraries Debian does not ship.
 find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/bfr/surfaceFactory.h REQUIRED)
+# libmcpp: the C preprocessor the shading-language compiler runs (Debian libmcpp-dev).
+find_library(MCPP_LIBRARY NAMES mcpp REQUIRED)
+find_path(MCPP_INCLUDE_DIR mcpp_lib.h REQUIRED)
 
 # Penumbra::hider: the stochastic hider and the sample generators, scene-free, on GLM alone
 # (for people unit-testing a hiding stage; see examples/hider_unit_test).
@@ -82,14 +85,19 @@ file(GLOB PENUMBRA_SOURCES CONFIGURE_DEPENDS
   renderer/util/*.cpp renderer/rib/*.cpp renderer/scene/*.cpp renderer/geometry/*.cpp
   renderer/dicing/*.cpp renderer/compare/*.cpp renderer/film/*.cpp renderer/shade/*.cpp
   renderer/reyes/*.cpp renderer/raytrace/*.cpp renderer/render/*.cpp renderer/accuracy/*.cpp
-  renderer/image/*.cpp shading/*.cpp)
+  renderer/image/*.cpp shading/*.cpp shading/rsl/*.cpp)
 add_library(penumbra_core STATIC ${PENUMBRA_SOURCES})
 target_include_directories(penumbra_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/penumbra>
   ${OSD_INCLUDE_DIR})
 target_compile_definitions(penumbra_core PUBLIC PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_core PUBLIC penumbra_hider TBB::tbb ZLIB::ZLIB glm::glm embree
-  ${OSD_CPU_LIBRARY} OpenEXR::OpenEXR PNG::PNG TIFF::TIFF ${CMAKE_DL_LIBS})
+  ${OSD_CPU_LIBRARY} OpenEXR::OpenEXR PNG::PNG TIFF::TIFF ${CMAKE_DL_LIBS} ${MCPP_LIBRARY})
+target_include_directories(penumbra_core PRIVATE ${MCPP_INCLUDE_DIR})
+# Penumbra's own shaders (shaders/*.sl): the default shader search path ("@").
+target_compile_definitions(penumbra_core PRIVATE
+  PENUMBRA_SHADERS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/shaders"
+  PENUMBRA_SHADERS_INSTALLED="${CMAKE_INSTALL_FULL_DATADIR}/penumbra/shaders")
 set_target_properties(penumbra_core PROPERTIES EXPORT_NAME renderer)
 add_library(Penumbra::renderer ALIAS penumbra_core)
 
@@ -120,7 +128,8 @@ add_custom_target(penumbra_gitversion
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/gitversion.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/gitversion.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/gitversion.h)
 
-add_executable(penumbra renderer/cli/main.cpp renderer/cli/compare.cpp renderer/cli/accuracy.cpp)
+add_executable(penumbra renderer/cli/main.cpp renderer/cli/compare.cpp renderer/cli/accuracy.cpp
+  renderer/cli/shadercmd.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_ri)
 # penumbra accuracy --plot runs tools/accuracy_plot.py: from the tree, or installed beside it.
 target_compile_definitions(penumbra PRIVATE PENUMBRA_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -133,6 +142,8 @@ include(CMakePackageConfigHelpers)
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS penumbra_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/penumbra)
 install(FILES tools/accuracy_plot.py DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra)
+install(DIRECTORY shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra/shaders
+  FILES_MATCHING PATTERN "*.sl" PATTERN "*.h")
 install(TARGETS penumbra_hider penumbra_core penumbra_ri EXPORT PenumbraTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY renderer shading DESTINATION include/penumbra FILES_MATCHING PATTERN "*.h")

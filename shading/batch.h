@@ -17,6 +17,13 @@ struct BatchVar {
     const float *data = nullptr;  // components floats per point
 };
 
+// An output variable a shader wrote (RSL `output varying` parameters), for the AOVs.
+struct BatchOutput {
+    std::string name;
+    int components = 1;
+    std::vector<float> data;  // components floats per point
+};
+
 struct ShadingBatch {
     int size = 0;
     // Inputs, in world space; I runs from the eye (or the ray's origin) to P.
@@ -42,6 +49,13 @@ struct ShadingBatch {
     const float *coneWidth = nullptr, *coneSpread = nullptr;
     // Outputs.
     Color *Ci = nullptr, *Oi = nullptr;
+    // The points as a grid of (gridNu + 1) x (gridNv + 1), row by row (REYES), so that shaders
+    // take derivatives from neighbours; 0 for ray hits.
+    int gridNu = 0, gridNv = 0;
+    // Object and shader space at the shading time (null: world space).
+    const Mat4 *worldFromObject = nullptr, *worldFromShader = nullptr;
+    // Where shaders leave their output variables (null: nobody reads them).
+    std::vector<BatchOutput> *outputs = nullptr;
 
     float timeAt(int i) const { return time ? time[i] : shadingTime; }
     const BatchVar *findVar(const std::string &name) const {

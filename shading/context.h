@@ -2,6 +2,9 @@
 // (when the frame traces rays) the ray queries.
 #pragma once
 
+#include <map>
+#include <string>
+
 #include "shading/batch.h"
 #include "shading/light.h"
 #include "shading/rays.h"
@@ -10,6 +13,15 @@
 namespace penumbra {
 
 class TextureService;
+
+// The named coordinate systems shaders may name, each as world from that space (shading
+// happens in world space, which is also RSL's "current" space here).
+struct ShadingSpaces {
+    Mat4 worldFromCamera{1.0};
+    Mat4 worldFromScreen{1.0}, worldFromRaster{1.0}, worldFromNDC{1.0};
+    Vec3 eye{0.0f};  // the camera's position in world space (E)
+    std::map<std::string, Mat4> worldFromNamed;  // CoordinateSystem
+};
 
 struct ShadingContext {
     const LightList &lights;
@@ -23,6 +35,7 @@ struct ShadingContext {
     // reflection rays, in REYES frames) spread over it, as the maps they replace do.
     float shutterOpen = 0, shutterClose = 0;
     SpecularConvention specular = SpecularConvention::PRMan;  // Option "shading" "specular"
+    const ShadingSpaces *spaces = nullptr;  // null: only world, object and shader space
 
     bool tracing() const { return rays && traceReflections; }
     // The time of ray k of `count` that point i sends: a ray-traced point's own time, or for a

@@ -86,6 +86,11 @@ class LightShader {
     virtual ~LightShader() = default;
     // Ambient lights have no direction; diffuse() and specular() skip them.
     virtual bool isAmbient() const { return false; }
+    // The light's categories (a shader's __category: comma-separated), for illuminance filters.
+    virtual const std::string &category() const {
+        static const std::string none;
+        return none;
+    }
     // Light samples per point of this batch (area lights take several).
     virtual int sampleCount(const ShadingBatch &) const { return 1; }
     // For each sample k and point i, L[k * n + i] points from P[i] toward the light and

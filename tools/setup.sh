@@ -12,7 +12,7 @@ mode="${1:-render}"
 
 packages=(build-essential cmake ninja-build pkg-config zlib1g-dev libosd-dev libopenimageio-dev
           openimageio-tools libopenexr-dev libimath-dev libpng-dev libtiff-dev libglm-dev catch2
-          libtbb-dev libembree-dev libxsimd-dev ffmpeg slurm-wlm munge bc python3
+          libtbb-dev libembree-dev libxsimd-dev libmcpp-dev ffmpeg slurm-wlm munge bc python3
           python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do

@@ -21,6 +21,7 @@
 #include "gitversion.h"
 #include "renderer/cli/accuracy.h"
 #include "renderer/cli/compare.h"
+#include "renderer/cli/shadercmd.h"
 #include "renderer/film/output.h"
 #include "renderer/film/outputname.h"
 #include "renderer/raytrace/geometrycache.h"
@@ -36,6 +37,7 @@ const char *usage =
     "usage: penumbra [options] FILE.rib ...   (FILE may be '-' for standard input)\n"
     "       penumbra compare ...              (image metrics; penumbra compare --help)\n"
     "       penumbra accuracy FILE.rib ...    (error against time; penumbra accuracy --help)\n"
+    "       penumbra shader FILE.sl ...       (compile shaders; penumbra shader --help)\n"
     "  -o FILE           write the first Display to FILE instead, in the format its\n"
     "                    extension names (.exr .png .tif); with several frames FILE must\n"
     "                    hold the frame number as a run of # (zero-padded) or %04d\n"
@@ -191,6 +193,7 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     sequence.memoryPeakBytes = peakResidentBytes();
     if (!writeStats(request.statsFile, frames, sequence) || failed) return 1;
+    if (diagnostics.errorCount() > 0) return 1;  // errors that let the frames render
     if (request.frames) {
         std::vector<int> missing =
             request.frames->missing([&](int f) { return found.count(f) > 0; }, 11);
@@ -214,7 +217,9 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
 // chance of the layout, takes a newer glibc's dynamic TLS block for 2.19's (google/sanitizers
 // #1322): its leak check then scans a bogus range and dies ("Tracer caught signal 11") after a
 // run that loaded the image plugin. So dynamic TLS is not tracked; the static TLS still is.
-extern "C" const char *__asan_default_options() { return "intercept_tls_get_addr=0"; }
+extern "C" const char *__asan_default_options() {
+    return "intercept_tls_get_addr=0:suppressions=" PENUMBRA_SOURCE_DIR "/tools/asan.supp";
+}
 #endif
 
 int main(int argc, char **argv) {
@@ -230,6 +235,7 @@ int main(int argc, char **argv) {
     // time (address space only: pages are still touched, and counted, as they are used).
     mallopt(M_TOP_PAD, 16 << 20);
     if (argc > 1 && std::string(argv[1]) == "compare") return compareCommand(argc - 2, argv + 2);
+    if (argc > 1 && std::string(argv[1]) == "shader") return shaderCommand(argc - 2, argv + 2);
     if (argc > 1 && std::string(argv[1]) == "accuracy")
         return accuracyCommand(argc - 2, argv + 2, argv[0]);
     RenderSettings settings;

@@ -116,6 +116,30 @@ HiderKind frameHider(const Options &options, const RenderSettings &settings) {
     return settings.hider ? *settings.hider : options.hider;
 }
 
+namespace {
+
+// Camera, screen, raster and NDC space, and the scene's named systems, as world from each.
+ShadingSpaces shadingSpaces(const Camera &camera, const Scene &scene) {
+    ShadingSpaces s;
+    s.worldFromCamera = glm::inverse(camera.cameraFromWorld.matrices[0]);
+    s.eye = transformPoint(s.worldFromCamera, Vec3(0.0f));
+    s.worldFromScreen = s.worldFromCamera * glm::inverse(camera.screenFromCamera());
+    Mat4 rasterFromScreen(1.0);
+    rasterFromScreen[0][0] = camera.rasterPerScreenX();
+    rasterFromScreen[3][0] = -camera.screenWindow[0] * camera.rasterPerScreenX();
+    rasterFromScreen[1][1] = -camera.rasterPerScreenY();
+    rasterFromScreen[3][1] = camera.screenWindow[3] * camera.rasterPerScreenY();
+    s.worldFromRaster = s.worldFromScreen * glm::inverse(rasterFromScreen);
+    Mat4 ndcFromRaster(1.0);
+    ndcFromRaster[0][0] = 1.0 / std::max(1, camera.xres);
+    ndcFromRaster[1][1] = 1.0 / std::max(1, camera.yres);
+    s.worldFromNDC = s.worldFromRaster * glm::inverse(ndcFromRaster);
+    s.worldFromNamed = scene.coordinateSystems;
+    return s;
+}
+
+}  // namespace
+
 FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const FrameLights &lights_,
                            const RayScene *rays_, const RenderSettings &settings_,
                            Diagnostics &diagnostics_)
@@ -158,6 +182,8 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
     shading.depthOnly = pass.depthOnly;
     shading.traceReflections = hider == HiderKind::RayTrace;
     shading.specular = options.specular;
+    spaces = shadingSpaces(camera, scene);
+    shading.spaces = &spaces;
     if (options.motionBlur())
         shading.shutterOpen = options.shutterOpen, shading.shutterClose = options.shutterClose;
 }

@@ -58,6 +58,7 @@ struct FrameContext {
     const FrameLights &lights;
     TextureService textures;
     const RayScene *rays;  // the frame's ray-tracing scene, when it traces
+    ShadingSpaces spaces;  // the coordinate systems shaders name
     ShadingSetup shading;
     Film film;
 };

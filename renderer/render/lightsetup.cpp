@@ -198,6 +198,10 @@ FrameLights setupLights(const Scene &scene, HiderKind hider, const RenderSetting
         LightStats &stats = out.stats[i];
         stats.name = light.name;
         if (!light.builtin) continue;
+        if (light.makeShader) {
+            out.shaders[i] = light.makeShader(light.worldFromLight);
+            continue;
+        }
         auto t0 = Clock::now();
         MapTally tally{stats};
         bool rays = light.shadows == LightShadows::Rays ||

@@ -146,6 +146,7 @@ ShadedGrid shadeGrid(const Grid &g, const Camera &camera, const ShadingSetup &se
     ShadedGrid out;
     out.nu = nu, out.nv = nv;
     out.primitive = &view;
+    pts.gridNu = nu, pts.gridNv = nv;
     shadeBatch(pts, attr, setup, 0, out.channels);
     out.Ci = std::move(pts.Ci);
     out.Oi = std::move(pts.Oi);

@@ -18,6 +18,7 @@
 #include "renderer/scene/declarations.h"
 #include "renderer/scene/scene.h"
 #include "renderer/util/diagnostics.h"
+#include "shading/rsl/library.h"
 
 namespace penumbra {
 
@@ -110,6 +111,14 @@ class RiContext {
     bool detailVisible() const;
     std::vector<std::string> searchPath(const std::string &kind) const;
     Mat4 currentCameraFromObject() const;
+    // A shading-language shader of `kind` by name (renderer/ri/ricontext_shaders.cpp): its
+    // program, or null when there is no source (`*missing`) or it does not compile (an error).
+    std::shared_ptr<const rsl::Program> findShader(const Request &req, const std::string &name,
+                                                   rsl::ShaderKind kind,
+                                                   std::shared_ptr<const rsl::ShaderSource> *source,
+                                                   bool preferBuiltin, bool *missing,
+                                                   std::string *tried);
+    void setSurface(const Request &req);
 
     Diagnostics &diagnostics_;
     JobCallback onJob_;
@@ -156,6 +165,7 @@ class RiContext {
     uint64_t shapesReusedBefore_ = 0;
     std::vector<int> framesFound_;
     std::optional<uint64_t> shapeKey_;  // the geometry request being built, to cache its shapes
+    rsl::ShaderLibrary shaderLibrary_;   // every shader source compiles once per run
 };
 
 // Every job of a RIB file at once, for commands that look at a whole file before they render

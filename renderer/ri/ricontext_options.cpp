@@ -23,13 +23,16 @@ using namespace std::literals;
 
 namespace {
 
-std::vector<std::string> splitPath(const std::string &path, const std::vector<std::string> &old) {
+// A search path "a:b:&": '&' is the previous path; '@' (the default folder) is kept for the
+// shader path, whose finder expands it, and dropped elsewhere.
+std::vector<std::string> splitPath(const std::string &path, const std::vector<std::string> &old,
+                                   bool keepDefault = false) {
     std::vector<std::string> out;
     std::stringstream in(path);
     for (std::string item; std::getline(in, item, ':');) {
         if (item == "&")
             out.insert(out.end(), old.begin(), old.end());
-        else if (!item.empty() && item != "@")
+        else if (!item.empty() && (item != "@" || keepDefault))
             out.push_back(item);
     }
     return out;
@@ -367,7 +370,12 @@ bool RiContext::handleOptions(const Request &req) {
         } else if (name == "searchpath") {
             for (const Param &sp : p.params)
                 if (!sp.strings.empty())
-                    o.searchPaths[sp.name] = splitPath(sp.strings[0], o.searchPaths[sp.name]);
+                {
+                    bool shader = sp.name == "shader";
+                    std::vector<std::string> old = o.searchPaths[sp.name];
+                    if (shader && old.empty()) old = {".", "@"};  // the shader path's default
+                    o.searchPaths[sp.name] = splitPath(sp.strings[0], old, shader);
+                }
         } else {
             diagnostics_.warningOnce("option:" + name, req.where,
                                      "Option \"" + name + "\" is not supported; ignored");
@@ -425,20 +433,7 @@ bool RiContext::handleAttributes(const Request &req) {
         return true;
     }
     if (n == "Surface"sv) {
-        size_t i = 0;
-        std::string name = stringArg(req, &i);
-        ParamList p = parseParamList(req, i, declarations_);
-        auto shader = makeSurfaceShader(name, p);
-        if (!shader) {
-            diagnostics_.warningOnce(
-                "surface:" + name, req.where,
-                "surface shader \"" + name + "\" is not built in; using defaultsurface");
-            shader = makeSurfaceShader("defaultsurface", ParamList{});
-        }
-        Attributes &a = mutableAttributes();
-        a.surface = shader;
-        a.surfaceName = name;
-        a.surfaceParams = p;
+        setSurface(req);
         return true;
     }
     if (n == "Displacement"sv) {
@@ -461,15 +456,37 @@ bool RiContext::handleAttributes(const Request &req) {
                                      "AreaLightSource before WorldBegin has no geometry; it "
                                      "gives no light");
         bool builtin = area || isBuiltinLight(name);
-        if (!builtin)
-            diagnostics_.warningOnce("light:" + name, req.where,
-                                     "light \"" + name + "\" is not supported; it gives no light");
+        // A shading-language light by that name, unless a built-in one is the same.
+        std::function<std::shared_ptr<LightShader>(const Mat4 &)> makeShader;
+        if (!area) {
+            std::shared_ptr<const rsl::ShaderSource> source;
+            bool missing = false;
+            std::string tried;
+            auto program = findShader(req, name, rsl::ShaderKind::Light, &source, builtin,
+                                      &missing, &tried);
+            if (program) {
+                std::vector<std::string> problems;
+                auto bound = rsl::bindParams(*program, p, &problems);
+                for (const std::string &w : problems) diagnostics_.warning(req.where, w);
+                Diagnostics *diag = &diagnostics_;
+                SourceLocation where = req.where;
+                makeShader = [source, program, bound, diag, where](const Mat4 &worldFromLight) {
+                    return rsl::makeRslLight(source, program, bound, worldFromLight, diag, where);
+                };
+                builtin = true;
+            } else if (!builtin && missing) {
+                diagnostics_.warningOnce("light:" + name, req.where,
+                                         "light shader \"" + name + "\" not found (looked in " +
+                                             tried + "); it gives no light");
+            }
+        }
         std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
         int index = int(lights.size());
         LightInstance light;
         light.name = name;
         light.area = area;
         light.builtin = builtin;
+        light.makeShader = makeShader;
         light.params = p;
         // Before WorldBegin this is camera from light; WorldBegin turns it into world space.
         light.worldFromLight = transform_.matrices[0];
@@ -479,8 +496,9 @@ bool RiContext::handleAttributes(const Request &req) {
         // Attribute "light" "shadows": maps or rays the renderer makes for the light.
         static const char *shadowable[] = {"spotlight",     "shadowspot", "distantlight",
                                            "shadowdistant", "pointlight", "shadowpoint"};
-        bool canShadow = area || std::find(std::begin(shadowable), std::end(shadowable), name) !=
-                                     std::end(shadowable);
+        bool canShadow = !makeShader && (area || std::find(std::begin(shadowable),
+                                                           std::end(shadowable), name) !=
+                                                     std::end(shadowable));
         if (attributes_->lightShadows != LightShadows::None) {
             if (canShadow)
                 light.shadows = attributes_->lightShadows;
@@ -731,6 +749,7 @@ bool RiContext::handleTransforms(const Request &req) {
         size_t i = 0;
         std::string name = stringArg(req, &i);
         coordinateSystems_[name] = transform_;
+        if (inWorld_) scene_.coordinateSystems[name] = transform_.matrices[0];
         return true;
     }
     if (n == "CoordSysTransform"sv) {

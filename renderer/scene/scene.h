@@ -2,6 +2,10 @@
 // primitives in world space (every view of the frame shares them).
 #pragma once
 
+#include <functional>
+#include <map>
+#include <memory>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -16,6 +20,8 @@ namespace penumbra {
 
 // A light as the RI context declared it, in world space; its shader is built at frame set-up
 // (renderer/render/lightsetup), once the frame knows how it will be shadowed.
+class LightShader;
+
 struct LightInstance {
     std::string name;
     ParamList params;
@@ -24,6 +30,8 @@ struct LightInstance {
     // An area light: its emitter is the primitives whose attributes name it (areaLight).
     bool area = false;
     bool builtin = true;  // false for a light shader we cannot build: it gives no light
+    // A shading-language light: builds the shader once its world transform is final.
+    std::function<std::shared_ptr<LightShader>(const Mat4 &worldFromLight)> makeShader;
     int mapSize = 512;
     int mapCount = 16;  // area lights: maps rendered from points spread over the emitter
     SourceLocation where;
@@ -41,6 +49,9 @@ struct Scene {
     std::vector<Primitive> primitives;
     // Procedurals whose geometry is read only if a view of the frame can see them.
     std::vector<Procedural> procedurals;
+    // CoordinateSystem names given in the world block, as world from that system (shaders
+    // name them).
+    std::map<std::string, Mat4> coordinateSystems;
 };
 
 }  // namespace penumbra

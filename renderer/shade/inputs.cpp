@@ -22,6 +22,9 @@ ShadingBatch ShadingPoints::batch() {
     }
     if (!coneWidth.empty()) b.coneWidth = coneWidth.data(), b.coneSpread = coneSpread.data();
     b.Ci = Ci.data(), b.Oi = Oi.data();
+    b.gridNu = gridNu, b.gridNv = gridNv;
+    b.worldFromObject = &worldFromObject;
+    b.outputs = &outputs;
     return b;
 }
 
@@ -92,6 +95,8 @@ void evaluateShadingInputs(const Primitive &prim, int n, const Vec2 *uv, const f
                            float time, ShadingPoints &g) {
     const Attributes &attr = *prim.attributes;
     g.size = n;
+    g.gridNu = g.gridNv = 0;
+    g.worldFromObject = prim.worldFromObjectAt(time);
     g.P.resize(n), g.dPdu.resize(n), g.dPdv.resize(n), g.Ng.resize(n), g.N.resize(n);
     g.I.resize(n);
     // Positions and derivatives in object space, where the world-space ones go (each point is

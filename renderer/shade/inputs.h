@@ -32,6 +32,11 @@ struct ShadingPoints {
     std::vector<uint32_t> sampleIndex, sampleSeed;
     int pixelSamples = 1;
     std::vector<float> coneWidth, coneSpread;
+    // A REYES grid's shape (see ShadingBatch::gridNu), object space at the shading time, and
+    // the output variables the shader wrote.
+    int gridNu = 0, gridNv = 0;
+    Mat4 worldFromObject{1.0};
+    std::vector<BatchOutput> outputs;
 
     // The arrays as a batch for the shaders (valid while this is not resized).
     ShadingBatch batch();

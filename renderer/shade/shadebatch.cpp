@@ -24,6 +24,7 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
         channels.assign(size_t(n) * layout.aovFloats, 0.0f);
         return;
     }
+    g.outputs.clear();
     ShadingBatch b = g.batch();
     LightList lights;
     const auto &all = *setup.lights;
@@ -37,6 +38,7 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
     ctx.depth = depth;
     ctx.shutterOpen = setup.shutterOpen, ctx.shutterClose = setup.shutterClose;
     ctx.specular = setup.specular;
+    ctx.spaces = setup.spaces;
     attr.surface->shade(b, ctx);
 
     // Output variables, in the film's layout: geometric ones in camera space, normals unit
@@ -86,6 +88,9 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
         else if (name == "v")
             src = g.v.data();
         else
+            for (const BatchOutput &v : g.outputs)
+                if (v.name == name && v.components == comps) src = v.data.data();
+        if (!src)
             for (const PointVar &v : g.vars)
                 if (v.name == name && v.components == comps) src = v.data.data();
         if (!src || n == 0) continue;

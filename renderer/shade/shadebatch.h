@@ -24,6 +24,7 @@ struct ShadingSetup {
     bool depthOnly = false;         // depth passes: surfaces give their opacity only
     float shutterOpen = 0, shutterClose = 0;
     SpecularConvention specular = SpecularConvention::PRMan;
+    const ShadingSpaces *spaces = nullptr;  // the frame's named coordinate systems
 };
 
 // Shades the points with the attributes' surface (Ci, Oi) and fills `channels` with the

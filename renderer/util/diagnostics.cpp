@@ -22,6 +22,13 @@ void Diagnostics::warning(const SourceLocation &where, const std::string &messag
     emit(where, message);
 }
 
+void Diagnostics::error(const SourceLocation &where, const std::string &message) {
+    std::lock_guard lock(mutex_);
+    if (mode_ == WarningMode::Abort) throw RibError(where, message);
+    ++errors_;
+    if (out_) *out_ << where.str() << ": error: " << message << '\n' << std::flush;
+}
+
 void Diagnostics::warning(const std::string &message) {
     std::lock_guard lock(mutex_);
     emit({"penumbra", 0}, message);

@@ -46,6 +46,13 @@ class Diagnostics {
     void warningOnce(const std::string &key, const SourceLocation &where,
                      const std::string &message);
     void warning(const std::string &message);
+    // An error that does not stop the run (a shader that fails to compile): printed, counted,
+    // and the run exits 1 at its end.
+    void error(const SourceLocation &where, const std::string &message);
+    int errorCount() const {
+        std::lock_guard lock(mutex_);
+        return errors_;
+    }
     void warningOnce(const std::string &key, const std::string &message);
     int warningCount() const {
         std::lock_guard lock(mutex_);
@@ -65,6 +72,7 @@ class Diagnostics {
     mutable std::mutex mutex_;
     std::set<std::string> seen_;
     int count_ = 0;
+    int errors_ = 0;
 };
 
 }  // namespace penumbra

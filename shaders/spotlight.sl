@@ -1,0 +1,19 @@
+/* spotlight: a point light inside a cone, smooth at its edge and brightest on its axis
+   (RI 3.2 Appendix A). */
+light spotlight(float intensity = 1; color lightcolor = 1;
+                point from = point "shader" (0, 0, 0);
+                point to = point "shader" (0, 0, 1);
+                float coneangle = radians(30);
+                float conedeltaangle = radians(5);
+                float beamdistribution = 2;)
+{
+    uniform vector A = (to - from) / length(to - from);
+    uniform float cosoutside = cos(coneangle);
+    uniform float cosinside = cos(coneangle - conedeltaangle);
+    illuminate(from, A, coneangle) {
+        float cosangle = (L . A) / length(L);
+        float atten = pow(cosangle, beamdistribution) / (L . L);
+        atten *= smoothstep(cosoutside, cosinside, cosangle);
+        Cl = atten * intensity * lightcolor;
+    }
+}

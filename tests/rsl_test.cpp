@@ -1,0 +1,339 @@
+// The shading language: operators, control flow under varying masks, functions with output
+// parameters, derivatives on grids, the library, compile errors, and the standard shaders'
+// RSL twins against the built-ins.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include "helpers.h"
+#include "shading/context.h"
+#include "shading/rsl/compiler.h"
+#include "shading/rsl/lexer.h"
+#include "shading/rsl/library.h"
+#include "shading/rsl/noise.h"
+#include "shading/rsl/parser.h"
+#include "shading/rsl/rslshader.h"
+#include "shading/texture.h"
+
+using namespace penumbra;
+using namespace penumbra::test;
+
+namespace {
+
+// A flat grid of (nu + 1) x (nv + 1) points over u, v in [0,1] on the plane z = 1, facing -z.
+struct TestGrid {
+    int nu, nv, n;
+    std::vector<Vec3> P, N, I, dPdu, dPdv;
+    std::vector<float> u, v, s, t, zero;
+    std::vector<Color> Cs, Os, Ci, Oi;
+    TestGrid(int nu_, int nv_) : nu(nu_), nv(nv_), n((nu_ + 1) * (nv_ + 1)) {
+        for (int j = 0; j <= nv; ++j)
+            for (int i = 0; i <= nu; ++i) {
+                float uu = float(i) / float(nu), vv = float(j) / float(nv);
+                P.emplace_back(2 * uu, 3 * vv, 1);
+                N.emplace_back(0, 0, -1);
+                I.emplace_back(2 * uu, 3 * vv, 1);
+                dPdu.emplace_back(2, 0, 0);
+                dPdv.emplace_back(0, 3, 0);
+                u.push_back(uu), v.push_back(vv), s.push_back(uu), t.push_back(vv);
+            }
+        zero.assign(size_t(n), 0.0f);
+        Cs.assign(size_t(n), Color(1.0f)), Os.assign(size_t(n), Color(1.0f));
+        Ci.assign(size_t(n), Color(0.0f)), Oi.assign(size_t(n), Color(0.0f));
+    }
+    ShadingBatch batch() {
+        ShadingBatch b;
+        b.size = n;
+        b.P = P.data(), b.N = N.data(), b.Ng = N.data(), b.I = I.data();
+        b.dPdu = dPdu.data(), b.dPdv = dPdv.data();
+        b.u = u.data(), b.v = v.data(), b.s = s.data(), b.t = t.data();
+        b.dsdx = b.dtdx = b.dsdy = b.dtdy = zero.data();
+        b.Cs = Cs.data(), b.Os = Os.data(), b.Ci = Ci.data(), b.Oi = Oi.data();
+        b.gridNu = nu, b.gridNv = nv;
+        return b;
+    }
+};
+
+std::shared_ptr<const rsl::ShaderSource> sourceOf(const std::string &text) {
+    return std::make_shared<rsl::ShaderSource>(rsl::parse(text, "test.sl"), "test.sl", 0);
+}
+
+// Runs a surface shader's source on the grid; Ci is left in grid.Ci.
+void shade(const std::string &text, TestGrid &grid, const ParamList &params = {},
+           const LightList &lights = {}) {
+    auto source = sourceOf(text);
+    auto program = source->program(rsl::shadersIn(source->unit())[0]->name);
+    auto surface = rsl::makeRslSurface(source, program, rsl::bindParams(*program, params, nullptr),
+                                       nullptr, {});
+    Diagnostics quiet;
+    TextureService textures(quiet);
+    ShadingBatch b = grid.batch();
+    ShadingContext ctx{lights, textures};
+    surface->shade(b, ctx);
+}
+
+// The message of the compile error the source raises, with its FILE:LINE:COL.
+std::string compileError(const std::string &text) {
+    try {
+        auto source = sourceOf(text);
+        for (const rsl::FunctionDef *d : rsl::shadersIn(source->unit())) source->program(d->name);
+    } catch (const rsl::CompileError &e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("RSL operators match C++ on a grid of inputs", "[rsl]") {
+    TestGrid g(7, 5);
+    shade(R"(surface t() {
+        float a = u * 3 - 1, b = v + 0.25;
+        point p = point(a, b, a * b);
+        vector q = vector(b, -a, 2);
+        float d = p . q;
+        vector c = p ^ q;
+        Ci = color(a / b + (a > b ? 1 : 0), d - xcomp(c) * 2, -(a * b) + zcomp(c) / 4);
+    })",
+          g);
+    for (int i = 0; i < g.n; ++i) {
+        float a = g.u[size_t(i)] * 3 - 1, b = g.v[size_t(i)] + 0.25f;
+        Vec3 p(a, b, a * b), q(b, -a, 2);
+        float d = glm::dot(p, q);
+        Vec3 c = glm::cross(p, q);
+        CHECK(g.Ci[size_t(i)].x == Approx(a / b + (a > b ? 1 : 0)).margin(1e-5));
+        CHECK(g.Ci[size_t(i)].y == Approx(d - c.x * 2).margin(1e-5));
+        CHECK(g.Ci[size_t(i)].z == Approx(-(a * b) + c.z / 4).margin(1e-5));
+    }
+}
+
+TEST_CASE("RSL if, while, for, break and continue under varying masks", "[rsl]") {
+    TestGrid g(9, 1);
+    shade(R"(surface t() {
+        float k = 0, odd = 0, i;
+        while (k < 10) {
+            if (k >= u * 10) break;
+            k += 1;
+        }
+        for (i = 0; i < 8; i += 1) {
+            if (mod(i, 2) == 0) continue;
+            if (i > u * 8) break;
+            odd += 1;
+        }
+        float half;
+        if (u > 0.5) half = 1; else half = -1;
+        Ci = color(k, odd, half);
+    })",
+          g);
+    for (int i = 0; i < g.n; ++i) {
+        float u = g.u[size_t(i)];
+        float k = 0, odd = 0;
+        while (k < 10 && !(k >= u * 10)) k += 1;
+        for (int j = 0; j < 8; ++j) {
+            if (j % 2 == 0) continue;
+            if (float(j) > u * 8) break;
+            odd += 1;
+        }
+        CHECK(g.Ci[size_t(i)].x == k);
+        CHECK(g.Ci[size_t(i)].y == odd);
+        CHECK(g.Ci[size_t(i)].z == (u > 0.5f ? 1 : -1));
+    }
+}
+
+TEST_CASE("RSL nested functions, output parameters and early return", "[rsl]") {
+    TestGrid g(4, 4);
+    shade(R"(
+        float clampish(float x; output float was) {
+            was = x;
+            if (x > 0.5) return 0.5;
+            return x;
+        }
+        surface t() {
+            void twice(output float y) { y *= 2; }
+            float seen = -1;
+            float r = clampish(u, seen);
+            twice(r);
+            Ci = color(r, seen, 0);
+        })",
+          g);
+    for (int i = 0; i < g.n; ++i) {
+        float u = g.u[size_t(i)];
+        CHECK(g.Ci[size_t(i)].x == Approx(2 * std::min(u, 0.5f)));
+        CHECK(g.Ci[size_t(i)].y == Approx(u));
+    }
+}
+
+TEST_CASE("RSL derivatives on a known grid: Du(u*u), area(P), calculatenormal(P)", "[rsl]") {
+    TestGrid g(8, 6);
+    shade(R"(surface t() {
+        normal n = calculatenormal(P);
+        Ci = color(Du(u * u), area(P), zcomp(normalize(n)));
+    })",
+          g);
+    const float du = 1.0f / 8, dv = 1.0f / 6;
+    for (int j = 0; j <= 6; ++j)
+        for (int i = 0; i <= 8; ++i) {
+            size_t k = size_t(j * 9 + i);
+            float u = g.u[k];
+            // Forward differences (backward at the last column): 2u + du, or 2u - du.
+            float expect = i < 8 ? 2 * u + du : 2 * u - du;
+            CHECK(g.Ci[k].x == Approx(expect).margin(1e-4));
+            CHECK(g.Ci[k].y == Approx(du * dv * glm::length(glm::cross(Vec3(2, 0, 0), Vec3(0, 3, 0)))).epsilon(1e-4));
+            CHECK(g.Ci[k].z == Approx(-1.0f).margin(1e-5));  // along Ng
+        }
+}
+
+TEST_CASE("RSL noise lies in [0,1], pnoise repeats with its period, cellnoise is constant per cell",
+          "[rsl]") {
+    float lo = 1, hi = 0, sum = 0;
+    int count = 0;
+    for (int k = 0; k < 20000; ++k) {
+        float p[3] = {float(k) * 0.137f, float(k % 97) * 0.291f, float(k % 13) * 0.77f};
+        float n = rsl::gradientNoise(3, p, nullptr, 0);
+        lo = std::min(lo, n), hi = std::max(hi, n), sum += n, ++count;
+        int period[3] = {4, 3, 5};
+        float q[3] = {p[0] + 4, p[1] + 3, p[2] - 5};
+        // (p + 4 rounds in float: the same lattice point, a hair apart.)
+        CHECK(rsl::gradientNoise(3, p, period, 0) ==
+              Approx(rsl::gradientNoise(3, q, period, 0)).margin(1e-3));
+    }
+    CHECK(lo >= 0);
+    CHECK(hi <= 1);
+    CHECK(hi - lo > 0.5f);  // it spans most of the range
+    CHECK(sum / float(count) == Approx(0.5).margin(0.03));
+    float a[2] = {3.1f, 7.9f}, b[2] = {3.8f, 7.05f};
+    CHECK(rsl::cellNoise(2, a, 0) == rsl::cellNoise(2, b, 0));
+    // Through the language: float noise of a point, in range on a grid.
+    TestGrid g(10, 10);
+    shade("surface t() { Ci = color noise(P * 4); }", g);
+    for (const Color &c : g.Ci) CHECK((c.x >= 0 && c.x <= 1 && c.y >= 0 && c.z <= 1));
+}
+
+TEST_CASE("RSL compile errors name FILE:LINE:COL and what is wrong", "[rsl]") {
+    CHECK_THAT(compileError("surface t() {\n  Ci = 1\n}"),
+               Catch::Contains("test.sl:3:1: error: syntax error: expected ';'"));
+    CHECK_THAT(compileError("surface t() {\n  Ci = nothing;\n}"),
+               Catch::Contains("test.sl:2:8: error: undefined name 'nothing'"));
+    CHECK_THAT(compileError("surface t() { Ci = mix(1, 2); }"),
+               Catch::Contains("no version of 'mix' takes (float, float)"));
+    CHECK_THAT(compileError("surface t() { uniform float k = u; Ci = k; }"),
+               Catch::Contains("a varying value assigned to the uniform variable 'k'"));
+    CHECK_THAT(compileError("float f(float x) { x = 1; }\nsurface t() { Ci = f(u); }"),
+               Catch::Contains("missing return in 'f'"));
+    CHECK_THAT(compileError("float f(float x) { return f(x); }\nsurface t() { Ci = f(u); }"),
+               Catch::Contains("recursion"));
+    CHECK_THAT(compileError("surface t() { Ci = color \"lab\" (1, 0, 0); }"),
+               Catch::Contains("unknown colour space \"lab\""));
+    CHECK_THAT(compileError("class c { }"), Catch::Contains("RSL 2.0 classes"));
+    CHECK_THAT(compileError("surface t() { break; }"), Catch::Contains("break 1 outside 1 loop"));
+    // An include that is not there, through the preprocessor.
+    Scratch scratch("rsl-include");
+    std::ofstream(scratch.path("inc.sl")) << "#include \"missing.h\"\nsurface t() { Ci = 1; }\n";
+    rsl::ShaderLibrary library;
+    try {
+        library.load(scratch.path("inc.sl"));
+        FAIL("no error");
+    } catch (const rsl::CompileError &e) {
+        CHECK_THAT(e.what(), Catch::Contains("inc.sl:1:"));
+        CHECK_THAT(e.what(), Catch::Contains("missing.h"));
+    }
+}
+
+TEST_CASE("RSL preprocessor: function-like macros and includes", "[rsl]") {
+    Scratch scratch("rsl-pp");
+    std::ofstream(scratch.path("defs.h")) << "#define SQUARE(x) ((x) * (x))\n#define HALF 0.5\n";
+    std::ofstream(scratch.path("pp.sl"))
+        << "#include \"defs.h\"\nsurface pp() {\n#ifdef HALF\n  Ci = SQUARE(u) * HALF;\n#else\n"
+           "  Ci = 7;\n#endif\n}\n";
+    rsl::ShaderLibrary library;
+    auto source = library.load(scratch.path("pp.sl"));
+    auto program = source->program("pp");
+    auto surface = rsl::makeRslSurface(source, program, {}, nullptr, {});
+    TestGrid g(4, 1);
+    Diagnostics quiet;
+    TextureService textures(quiet);
+    LightList lights;
+    ShadingBatch b = g.batch();
+    ShadingContext ctx{lights, textures};
+    surface->shade(b, ctx);
+    for (int i = 0; i < g.n; ++i) CHECK(g.Ci[size_t(i)].x == Approx(g.u[size_t(i)] * g.u[size_t(i)] * 0.5f));
+}
+
+TEST_CASE("RSL standard shaders render the default scene as the built-ins do", "[rsl]") {
+    // The RSL twins, from a folder of the user's (so the built-ins do not stand in for them).
+    Scratch scratch("rsl-twins");
+    for (const auto &e : std::filesystem::directory_iterator(PENUMBRA_SOURCE_DIR "/shaders"))
+        std::filesystem::copy_file(e.path(), scratch.dir / e.path().filename());
+    std::string scene = readText(PENUMBRA_SOURCE_DIR "/scenes/default.rib");
+    // Smaller and without its texture, so the test is quick and needs no file.
+    auto replace = [&](const std::string &from, const std::string &to) {
+        size_t at = scene.find(from);
+        REQUIRE(at != std::string::npos);
+        scene.replace(at, from.size(), to);
+    };
+    replace("Format 640 360 1", "Format 160 90 1");
+    replace("\"texturename\" \"checker.tex\" ", "");
+    std::string withRsl = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() + "\"]\n" + scene;
+    FrameResult a = renderRib(scene), b = renderRib(withRsl);
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < 90; ++y)
+        for (int x = 0; x < 160; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double d = a.film->pixel(x, y)[c] - b.film->pixel(x, y)[c];
+                sum += d * d, ++count;
+            }
+    double rms = std::sqrt(sum / count);
+    INFO("RMS " << rms);
+    CHECK(rms < 1e-4);
+    // And the image is not black: something was lit.
+    CHECK(channelSum(*b.film, 0) > 100);
+}
+
+TEST_CASE("A shader found by name, one not found, and one that does not compile", "[rsl]") {
+    Scratch scratch("rsl-find");
+    std::ofstream(scratch.path("glow.sl"))
+        << "surface glow(float gain = 2; output varying color aov = 0;) {\n"
+           "  aov = color(u, v, 0);\n  Oi = Os; Ci = gain * Cs;\n}\n";
+    std::ofstream(scratch.path("broken.sl")) << "surface broken() {\n  Ci = ;\n}\n";
+    std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                         "\"]\nFormat 8 8 1\nProjection \"orthographic\"\nWorldBegin\n";
+    {
+        auto r = renderRib(header + "Color [0.25 0.5 1]\nSurface \"glow\" \"gain\" [3]\n"
+                                    "Polygon \"P\" [-2 -2 1  2 -2 1  2 2 1  -2 2 1]\nWorldEnd\n");
+        CHECK(r.film->pixel(4, 4)[0] == Approx(0.75f));
+        CHECK(r.film->pixel(4, 4)[2] == Approx(3.0f));
+    }
+    std::ostringstream out;
+    Diagnostics diag(&out);
+    parseScenes(header + "Surface \"nosuch\"\nSurface \"broken\"\nWorldEnd\n", &diag);
+    CHECK_THAT(out.str(), Catch::Contains("test.rib:5: warning: surface shader \"nosuch\" not found"));
+    CHECK_THAT(out.str(), Catch::Contains("test.rib:6: error: shader \"broken\" does not compile"));
+    CHECK_THAT(out.str(), Catch::Contains("broken.sl:2:"));
+    CHECK(diag.errorCount() == 1);
+}
+
+TEST_CASE("RSL light shaders: illuminate cones and illuminance categories", "[rsl]") {
+    Scratch scratch("rsl-lights");
+    std::ofstream(scratch.path("beam.sl"))
+        << "light beam(float intensity = 1; string __category = \"key\";) {\n"
+           "  illuminate(point \"shader\" (0, 0, 0), vector \"shader\" (0, 0, 1), radians(10))\n"
+           "    Cl = intensity;\n}\n";
+    std::ofstream(scratch.path("keyonly.sl"))
+        << "surface keyonly(string cat = \"key\";) {\n  color c = 0;\n"
+           "  illuminance(cat, P) { c += Cl; }\n  Oi = 1; Ci = c;\n}\n";
+    std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                         "\"]\nFormat 21 1 1\nProjection \"orthographic\"\nScreenWindow -10.5 10.5 -0.5 0.5\n"
+                         "PixelSamples 1 1\nPixelFilter \"box\" 1 1\nWorldBegin\n"
+                         "LightSource \"beam\" 1 \"intensity\" [2]\n";
+    std::string quad = "Polygon \"P\" [-10.5 -0.5 10  10.5 -0.5 10  10.5 0.5 10  -10.5 0.5 10]\nWorldEnd\n";
+    auto r = renderRib(header + "Surface \"keyonly\"\n" + quad);
+    // tan(10 degrees) * 10 = 1.76: pixels within that of the axis are lit, the rest are not.
+    CHECK(r.film->pixel(10, 0)[0] == Approx(2.0f));
+    CHECK(r.film->pixel(11, 0)[0] == Approx(2.0f));
+    CHECK(r.film->pixel(13, 0)[0] == 0.0f);
+    CHECK(r.film->pixel(0, 0)[0] == 0.0f);
+    auto other = renderRib(header + "Surface \"keyonly\" \"cat\" \"-key\"\n" + quad);
+    CHECK(other.film->pixel(10, 0)[0] == 0.0f);
+}
