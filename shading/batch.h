@@ -52,8 +52,8 @@ struct ShadingBatch {
     // The points as a grid of (gridNu + 1) x (gridNv + 1), row by row (REYES), so that shaders
     // take derivatives from neighbours; 0 for ray hits.
     int gridNu = 0, gridNv = 0;
-    // Object and shader space at the shading time (null: world space).
-    const Mat4 *worldFromObject = nullptr, *worldFromShader = nullptr;
+    // Object space at the shading time (null: world space).
+    const Mat4 *worldFromObject = nullptr;
     // Where shaders leave their output variables (null: nobody reads them).
     std::vector<BatchOutput> *outputs = nullptr;
 

@@ -19,7 +19,7 @@ class TextureService;
 struct ShadingSpaces {
     Mat4 worldFromCamera{1.0};
     Mat4 worldFromScreen{1.0}, worldFromRaster{1.0}, worldFromNDC{1.0};
-    Vec3 eye{0.0f};  // the camera's position in world space (E)
+    Vec3 eye{0.0f};                              // the camera's position in world space (E)
     std::map<std::string, Mat4> worldFromNamed;  // CoordinateSystem
 };
 
@@ -36,6 +36,7 @@ struct ShadingContext {
     float shutterOpen = 0, shutterClose = 0;
     SpecularConvention specular = SpecularConvention::PRMan;  // Option "shading" "specular"
     const ShadingSpaces *spaces = nullptr;  // null: only world, object and shader space
+    int shaderLoopLimit = 10000000;         // iterations a shader's loop may run per point
 
     bool tracing() const { return rays && traceReflections; }
     // The time of ray k of `count` that point i sends: a ray-traced point's own time, or for a

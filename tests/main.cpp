@@ -5,14 +5,7 @@
 
 #include <tbb/global_control.h>
 
-#if defined(__SANITIZE_ADDRESS__)
-// As in penumbra's main: LeakSanitizer can take a newer glibc's dynamic TLS block for 2.19's
-// (google/sanitizers#1322) and die scanning it after the image plugin is loaded, so dynamic TLS
-// is not tracked (the static TLS still is).
-extern "C" const char *__asan_default_options() {
-    return "intercept_tls_get_addr=0:suppressions=" PENUMBRA_SOURCE_DIR "/tools/asan.supp";
-}
-#endif
+#include "renderer/cli/sanitizerhooks.h"
 
 int main(int argc, char **argv) {
     // As in penumbra's main: the image library plugin's dependencies start no OpenBLAS pool, and

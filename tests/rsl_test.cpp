@@ -164,6 +164,22 @@ TEST_CASE("RSL nested functions, output parameters and early return", "[rsl]") {
     }
 }
 
+TEST_CASE("RSL arrays: parameter and local initialisers, uniform and varying indices", "[rsl]") {
+    TestGrid g(3, 1);
+    shade(R"(surface t(float k[3] = {1, 2, 4}; string n[2] = {"a", "b"};) {
+        color c[2] = {color(1, 0, 0), color(0, 0, 1)};
+        float pick = k[floor(u * 2.99)];
+        Ci = color(pick, k[2] + (n[1] == "b" ? 10 : 0), comp(c[1], 2));
+    })",
+          g);
+    const float k[3] = {1, 2, 4};
+    for (int i = 0; i < g.n; ++i) {
+        CHECK(g.Ci[size_t(i)].x == k[int(std::floor(g.u[size_t(i)] * 2.99f))]);
+        CHECK(g.Ci[size_t(i)].y == 14);
+        CHECK(g.Ci[size_t(i)].z == 1);
+    }
+}
+
 TEST_CASE("RSL derivatives on a known grid: Du(u*u), area(P), calculatenormal(P)", "[rsl]") {
     TestGrid g(8, 6);
     shade(R"(surface t() {
@@ -179,7 +195,9 @@ TEST_CASE("RSL derivatives on a known grid: Du(u*u), area(P), calculatenormal(P)
             // Forward differences (backward at the last column): 2u + du, or 2u - du.
             float expect = i < 8 ? 2 * u + du : 2 * u - du;
             CHECK(g.Ci[k].x == Approx(expect).margin(1e-4));
-            CHECK(g.Ci[k].y == Approx(du * dv * glm::length(glm::cross(Vec3(2, 0, 0), Vec3(0, 3, 0)))).epsilon(1e-4));
+            CHECK(g.Ci[k].y ==
+                  Approx(du * dv * glm::length(glm::cross(Vec3(2, 0, 0), Vec3(0, 3, 0))))
+                      .epsilon(1e-4));
             CHECK(g.Ci[k].z == Approx(-1.0f).margin(1e-5));  // along Ng
         }
 }
@@ -208,6 +226,28 @@ TEST_CASE("RSL noise lies in [0,1], pnoise repeats with its period, cellnoise is
     TestGrid g(10, 10);
     shade("surface t() { Ci = color noise(P * 4); }", g);
     for (const Color &c : g.Ci) CHECK((c.x >= 0 && c.x <= 1 && c.y >= 0 && c.z <= 1));
+}
+
+TEST_CASE("RSL spline: catmull-rom meets its interior knots, the array form is the list form",
+          "[rsl]") {
+    TestGrid g(8, 1);
+    shade(R"(surface t() {
+        float knots[5] = {7, 0, 2, 1, 9};
+        float list = spline(u, 7, 0, 2, 1, 9);
+        color c = spline("linear", u, color(0), color(0), color(1, 2, 3), color(0));
+        Ci = color(list, spline(u, knots), comp(c, 2));
+    })",
+          g);
+    for (int i = 0; i < g.n; ++i) {
+        float u = g.u[size_t(i)];
+        // Two segments over the knots 0, 2, 1: u = 0, 0.5, 1 land on them.
+        if (u == 0.0f) CHECK(g.Ci[size_t(i)].x == Approx(0.0f).margin(1e-6));
+        if (u == 0.5f) CHECK(g.Ci[size_t(i)].x == Approx(2.0f));
+        if (u == 1.0f) CHECK(g.Ci[size_t(i)].x == Approx(1.0f));
+        CHECK(g.Ci[size_t(i)].y == g.Ci[size_t(i)].x);
+        // Linear over the interior values 0 and 3 (the blue component).
+        CHECK(g.Ci[size_t(i)].z == Approx(3 * u).margin(1e-5));
+    }
 }
 
 TEST_CASE("RSL compile errors name FILE:LINE:COL and what is wrong", "[rsl]") {
@@ -240,6 +280,32 @@ TEST_CASE("RSL compile errors name FILE:LINE:COL and what is wrong", "[rsl]") {
     }
 }
 
+TEST_CASE("Hostile shader sources end in FILE:LINE errors, not crashes", "[rsl]") {
+    // Each once crashed the compiler: the parser's stack, libmcpp's line buffer, a register of
+    // billions of floats.
+    const std::string deep =
+        "surface t() { Ci = " + std::string(20000, '(') + "1" + std::string(20000, ')') + "; }";
+    CHECK_THAT(compileError(deep),
+               Catch::Contains("test.sl:1:") && Catch::Contains("nested more than"));
+    std::string sum = "surface t() { Ci = 1";
+    for (int k = 0; k < 5000; ++k) sum += "\n + 1";
+    CHECK_THAT(compileError(sum + "; }"), Catch::Contains("operators deep"));
+    CHECK_THAT(compileError("surface t() { float a[2000000000]; Ci = a[0]; }"),
+               Catch::Contains("test.sl:1:23: error: an array longer than 4096 elements"));
+    Scratch scratch("rsl-hostile");
+    std::string line = "surface t() { Ci = 1";
+    for (int k = 0; k < 20000; ++k) line += " + 1 \\\n";
+    std::ofstream(scratch.path("long.h")) << line << "; }\n";
+    std::ofstream(scratch.path("long.sl")) << "#include \"long.h\"\n";
+    rsl::ShaderLibrary library;
+    try {
+        library.load(scratch.path("long.sl"));
+        FAIL("no error");
+    } catch (const rsl::CompileError &e) {
+        CHECK_THAT(e.what(), Catch::Contains("long.h:1:1: error: a line longer than"));
+    }
+}
+
 TEST_CASE("RSL preprocessor: function-like macros and includes", "[rsl]") {
     Scratch scratch("rsl-pp");
     std::ofstream(scratch.path("defs.h")) << "#define SQUARE(x) ((x) * (x))\n#define HALF 0.5\n";
@@ -257,7 +323,8 @@ TEST_CASE("RSL preprocessor: function-like macros and includes", "[rsl]") {
     ShadingBatch b = g.batch();
     ShadingContext ctx{lights, textures};
     surface->shade(b, ctx);
-    for (int i = 0; i < g.n; ++i) CHECK(g.Ci[size_t(i)].x == Approx(g.u[size_t(i)] * g.u[size_t(i)] * 0.5f));
+    for (int i = 0; i < g.n; ++i)
+        CHECK(g.Ci[size_t(i)].x == Approx(g.u[size_t(i)] * g.u[size_t(i)] * 0.5f));
 }
 
 TEST_CASE("RSL standard shaders render the default scene as the built-ins do", "[rsl]") {
@@ -274,21 +341,37 @@ TEST_CASE("RSL standard shaders render the default scene as the built-ins do", "
     };
     replace("Format 640 360 1", "Format 160 90 1");
     replace("\"texturename\" \"checker.tex\" ", "");
-    std::string withRsl = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() + "\"]\n" + scene;
-    FrameResult a = renderRib(scene), b = renderRib(withRsl);
-    double sum = 0;
-    int count = 0;
-    for (int y = 0; y < 90; ++y)
-        for (int x = 0; x < 160; ++x)
-            for (int c = 0; c < 3; ++c) {
-                double d = a.film->pixel(x, y)[c] - b.film->pixel(x, y)[c];
-                sum += d * d, ++count;
-            }
-    double rms = std::sqrt(sum / count);
-    INFO("RMS " << rms);
-    CHECK(rms < 1e-4);
-    // And the image is not black: something was lit.
-    CHECK(channelSum(*b.film, 0) > 100);
+    std::string withRsl =
+        "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() + "\"]\n" + scene;
+    for (HiderKind hider : bothHiders) {
+        INFO(hiderName(hider));
+        FrameResult a = renderRib(scene, 2, 0, hider), b = renderRib(withRsl, 2, 0, hider);
+        double sum = 0;
+        int count = 0;
+        for (int y = 0; y < 90; ++y)
+            for (int x = 0; x < 160; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    double d = a.film->pixel(x, y)[c] - b.film->pixel(x, y)[c];
+                    sum += d * d, ++count;
+                }
+        double rms = std::sqrt(sum / count);
+        INFO("RMS " << rms);
+        CHECK(rms < 1e-4);
+        // And the image is not black: something was lit.
+        CHECK(channelSum(*b.film, 0) > 100);
+    }
+}
+
+TEST_CASE("penumbra shader --info prints parameter defaults", "[rsl]") {
+    auto source = sourceOf(
+        "light l(float intensity = 1; color lightcolor = 1; string map = \"a.tex\"; float k;\n"
+        "        color c = color(0.5, 0.25, 1); point from = point \"shader\" (0, 0, 0);) {\n"
+        "  illuminate(from) Cl = intensity * lightcolor * c * k;\n}\n");
+    auto program = source->program("l");
+    std::vector<std::string> got;
+    for (const rsl::Parameter &p : program->params) got.push_back(rsl::defaultText(*program, p));
+    CHECK(got ==
+          std::vector<std::string>{"1", "[1 1 1]", "\"a.tex\"", "0", "[0.5 0.25 1]", "(computed)"});
 }
 
 TEST_CASE("A shader found by name, one not found, and one that does not compile", "[rsl]") {
@@ -300,18 +383,38 @@ TEST_CASE("A shader found by name, one not found, and one that does not compile"
     std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
                          "\"]\nFormat 8 8 1\nProjection \"orthographic\"\nWorldBegin\n";
     {
-        auto r = renderRib(header + "Color [0.25 0.5 1]\nSurface \"glow\" \"gain\" [3]\n"
-                                    "Polygon \"P\" [-2 -2 1  2 -2 1  2 2 1  -2 2 1]\nWorldEnd\n");
+        auto r = renderRib(header +
+                           "Color [0.25 0.5 1]\nSurface \"glow\" \"gain\" [3]\n"
+                           "Polygon \"P\" [-2 -2 1  2 -2 1  2 2 1  -2 2 1]\nWorldEnd\n");
         CHECK(r.film->pixel(4, 4)[0] == Approx(0.75f));
         CHECK(r.film->pixel(4, 4)[2] == Approx(3.0f));
     }
     std::ostringstream out;
     Diagnostics diag(&out);
     parseScenes(header + "Surface \"nosuch\"\nSurface \"broken\"\nWorldEnd\n", &diag);
-    CHECK_THAT(out.str(), Catch::Contains("test.rib:5: warning: surface shader \"nosuch\" not found"));
+    CHECK_THAT(out.str(),
+               Catch::Contains("test.rib:5: warning: surface shader \"nosuch\" not found"));
     CHECK_THAT(out.str(), Catch::Contains("test.rib:6: error: shader \"broken\" does not compile"));
     CHECK_THAT(out.str(), Catch::Contains("broken.sl:2:"));
     CHECK(diag.errorCount() == 1);
+}
+
+TEST_CASE("A shader loop past Option \"limits\" \"shaderloop\" ends the frame at its line",
+          "[rsl]") {
+    Scratch scratch("rsl-loop");
+    std::ofstream(scratch.path("spin.sl")) << "surface spin() {\n  float k = 0;\n"
+                                              "  while (k < 1) { Ci = 1; }\n}\n";
+    std::string rib = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                      "\"]\nOption \"limits\" \"shaderloop\" [1000]\nFormat 4 4 1\n"
+                      "Projection \"orthographic\"\nWorldBegin\nSurface \"spin\"\n"
+                      "Polygon \"P\" [-2 -2 1  2 -2 1  2 2 1  -2 2 1]\nWorldEnd\n";
+    try {
+        renderRib(rib);
+        FAIL("the frame rendered");
+    } catch (const RibError &e) {
+        CHECK(e.where().str() == scratch.path("spin.sl") + ":3");
+        CHECK_THAT(e.what(), Catch::Contains("a loop ran past 1000 iterations"));
+    }
 }
 
 TEST_CASE("RSL light shaders: illuminate cones and illuminance categories", "[rsl]") {
@@ -323,11 +426,13 @@ TEST_CASE("RSL light shaders: illuminate cones and illuminance categories", "[rs
     std::ofstream(scratch.path("keyonly.sl"))
         << "surface keyonly(string cat = \"key\";) {\n  color c = 0;\n"
            "  illuminance(cat, P) { c += Cl; }\n  Oi = 1; Ci = c;\n}\n";
-    std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
-                         "\"]\nFormat 21 1 1\nProjection \"orthographic\"\nScreenWindow -10.5 10.5 -0.5 0.5\n"
-                         "PixelSamples 1 1\nPixelFilter \"box\" 1 1\nWorldBegin\n"
-                         "LightSource \"beam\" 1 \"intensity\" [2]\n";
-    std::string quad = "Polygon \"P\" [-10.5 -0.5 10  10.5 -0.5 10  10.5 0.5 10  -10.5 0.5 10]\nWorldEnd\n";
+    std::string header =
+        "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+        "\"]\nFormat 21 1 1\nProjection \"orthographic\"\nScreenWindow -10.5 10.5 -0.5 0.5\n"
+        "PixelSamples 1 1\nPixelFilter \"box\" 1 1\nWorldBegin\n"
+        "LightSource \"beam\" 1 \"intensity\" [2]\n";
+    std::string quad =
+        "Polygon \"P\" [-10.5 -0.5 10  10.5 -0.5 10  10.5 0.5 10  -10.5 0.5 10]\nWorldEnd\n";
     auto r = renderRib(header + "Surface \"keyonly\"\n" + quad);
     // tan(10 degrees) * 10 = 1.76: pixels within that of the axis are lit, the rest are not.
     CHECK(r.film->pixel(10, 0)[0] == Approx(2.0f));

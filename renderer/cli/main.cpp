@@ -21,6 +21,7 @@
 #include "gitversion.h"
 #include "renderer/cli/accuracy.h"
 #include "renderer/cli/compare.h"
+#include "renderer/cli/sanitizerhooks.h"
 #include "renderer/cli/shadercmd.h"
 #include "renderer/film/output.h"
 #include "renderer/film/outputname.h"
@@ -211,16 +212,6 @@ int renderSequence(const SequenceRequest &request, RenderSettings settings,
 }
 
 }  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// LeakSanitizer tells glibc's TLS layout apart by an address's offset in its page and, by
-// chance of the layout, takes a newer glibc's dynamic TLS block for 2.19's (google/sanitizers
-// #1322): its leak check then scans a bogus range and dies ("Tracer caught signal 11") after a
-// run that loaded the image plugin. So dynamic TLS is not tracked; the static TLS still is.
-extern "C" const char *__asan_default_options() {
-    return "intercept_tls_get_addr=0:suppressions=" PENUMBRA_SOURCE_DIR "/tools/asan.supp";
-}
-#endif
 
 int main(int argc, char **argv) {
     // The image library plugin's dependencies start an OpenBLAS thread pool Penumbra never uses;

@@ -184,6 +184,7 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
     shading.specular = options.specular;
     spaces = shadingSpaces(camera, scene);
     shading.spaces = &spaces;
+    shading.shaderLoopLimit = options.shaderLoopLimit;
     if (options.motionBlur())
         shading.shutterOpen = options.shutterOpen, shading.shutterClose = options.shutterClose;
 }

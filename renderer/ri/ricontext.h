@@ -111,13 +111,18 @@ class RiContext {
     bool detailVisible() const;
     std::vector<std::string> searchPath(const std::string &kind) const;
     Mat4 currentCameraFromObject() const;
-    // A shading-language shader of `kind` by name (renderer/ri/ricontext_shaders.cpp): its
-    // program, or null when there is no source (`*missing`) or it does not compile (an error).
-    std::shared_ptr<const rsl::Program> findShader(const Request &req, const std::string &name,
-                                                   rsl::ShaderKind kind,
-                                                   std::shared_ptr<const rsl::ShaderSource> *source,
-                                                   bool preferBuiltin, bool *missing,
-                                                   std::string *tried);
+    // A shading-language shader of `kind` by name, bound to the request's parameters
+    // (renderer/ri/ricontext_shaders.cpp). No program when there is no source (`missing`), when
+    // it does not compile (an error) or when the built-in twin stands in (`preferBuiltin`).
+    struct FoundShader {
+        std::shared_ptr<const rsl::ShaderSource> source;
+        std::shared_ptr<const rsl::Program> program;
+        std::vector<rsl::BoundParam> params;
+        bool missing = false;
+        std::string tried;  // the folders looked in
+    };
+    FoundShader findShader(const Request &req, const std::string &name, rsl::ShaderKind kind,
+                           const ParamList &params, bool preferBuiltin);
     void setSurface(const Request &req);
 
     Diagnostics &diagnostics_;
@@ -165,7 +170,7 @@ class RiContext {
     uint64_t shapesReusedBefore_ = 0;
     std::vector<int> framesFound_;
     std::optional<uint64_t> shapeKey_;  // the geometry request being built, to cache its shapes
-    rsl::ShaderLibrary shaderLibrary_;   // every shader source compiles once per run
+    rsl::ShaderLibrary shaderLibrary_;  // every shader source compiles once per run
 };
 
 // Every job of a RIB file at once, for commands that look at a whole file before they render

@@ -310,6 +310,8 @@ bool RiContext::handleOptions(const Request &req) {
                 o.gridSize = wholeNumber(req, g->floats[0], 1, 1 << 20, "\"gridsize\"");
             if (const Param *e = p.find("eyesplits"); e && !e->floats.empty())
                 o.eyeSplits = wholeNumber(req, e->floats[0], 0, 1000, "\"eyesplits\"");
+            if (const Param *l = p.find("shaderloop"); l && !l->floats.empty())
+                o.shaderLoopLimit = wholeNumber(req, l->floats[0], 1, 1 << 30, "\"shaderloop\"");
             if (const Param *m = p.find("memory"); m && !m->floats.empty()) {
                 if (!(m->floats[0] >= 16))
                     throw RibError(req.where, "Option \"limits\" \"memory\" is in MB, at least 16");
@@ -368,14 +370,13 @@ bool RiContext::handleOptions(const Request &req) {
                 o.shutterOffset = off->floats[0];
             }
         } else if (name == "searchpath") {
-            for (const Param &sp : p.params)
-                if (!sp.strings.empty())
-                {
-                    bool shader = sp.name == "shader";
-                    std::vector<std::string> old = o.searchPaths[sp.name];
-                    if (shader && old.empty()) old = {".", "@"};  // the shader path's default
-                    o.searchPaths[sp.name] = splitPath(sp.strings[0], old, shader);
-                }
+            for (const Param &sp : p.params) {
+                if (sp.strings.empty()) continue;
+                bool shader = sp.name == "shader";
+                std::vector<std::string> old = o.searchPaths[sp.name];
+                if (shader && old.empty()) old = {".", "@"};  // the shader path's default
+                o.searchPaths[sp.name] = splitPath(sp.strings[0], old, shader);
+            }
         } else {
             diagnostics_.warningOnce("option:" + name, req.where,
                                      "Option \"" + name + "\" is not supported; ignored");
@@ -459,25 +460,19 @@ bool RiContext::handleAttributes(const Request &req) {
         // A shading-language light by that name, unless a built-in one is the same.
         std::function<std::shared_ptr<LightShader>(const Mat4 &)> makeShader;
         if (!area) {
-            std::shared_ptr<const rsl::ShaderSource> source;
-            bool missing = false;
-            std::string tried;
-            auto program = findShader(req, name, rsl::ShaderKind::Light, &source, builtin,
-                                      &missing, &tried);
-            if (program) {
-                std::vector<std::string> problems;
-                auto bound = rsl::bindParams(*program, p, &problems);
-                for (const std::string &w : problems) diagnostics_.warning(req.where, w);
+            FoundShader found = findShader(req, name, rsl::ShaderKind::Light, p, builtin);
+            if (found.program) {
                 Diagnostics *diag = &diagnostics_;
                 SourceLocation where = req.where;
-                makeShader = [source, program, bound, diag, where](const Mat4 &worldFromLight) {
-                    return rsl::makeRslLight(source, program, bound, worldFromLight, diag, where);
+                makeShader = [found, diag, where](const Mat4 &worldFromLight) {
+                    return rsl::makeRslLight(found.source, found.program, found.params,
+                                             worldFromLight, diag, where);
                 };
                 builtin = true;
-            } else if (!builtin && missing) {
+            } else if (!builtin && found.missing) {
                 diagnostics_.warningOnce("light:" + name, req.where,
                                          "light shader \"" + name + "\" not found (looked in " +
-                                             tried + "); it gives no light");
+                                             found.tried + "); it gives no light");
             }
         }
         std::vector<LightInstance> &lights = inWorld_ ? scene_.lights : cameraLights_;
@@ -496,9 +491,9 @@ bool RiContext::handleAttributes(const Request &req) {
         // Attribute "light" "shadows": maps or rays the renderer makes for the light.
         static const char *shadowable[] = {"spotlight",     "shadowspot", "distantlight",
                                            "shadowdistant", "pointlight", "shadowpoint"};
-        bool canShadow = !makeShader && (area || std::find(std::begin(shadowable),
-                                                           std::end(shadowable), name) !=
-                                                     std::end(shadowable));
+        bool canShadow =
+            !makeShader && (area || std::find(std::begin(shadowable), std::end(shadowable), name) !=
+                                        std::end(shadowable));
         if (attributes_->lightShadows != LightShadows::None) {
             if (canShadow)
                 light.shadows = attributes_->lightShadows;

@@ -10,42 +10,40 @@
 
 namespace penumbra {
 
-std::shared_ptr<const rsl::Program> RiContext::findShader(
-    const Request &req, const std::string &name, rsl::ShaderKind kind,
-    std::shared_ptr<const rsl::ShaderSource> *source, bool preferBuiltin, bool *missing,
-    std::string *tried) {
-    *missing = false;
+RiContext::FoundShader RiContext::findShader(const Request &req, const std::string &name,
+                                             rsl::ShaderKind kind, const ParamList &params,
+                                             bool preferBuiltin) {
+    FoundShader out;
     const std::string ribDir = std::filesystem::path(req.where.file).parent_path().string();
     rsl::ShaderLibrary::Found found;
     try {
         found = shaderLibrary_.find(name, searchPath("shader"), ribDir);
     } catch (const rsl::CompileError &e) {
-        diagnostics_.error(req.where, "shader \"" + name + "\" does not compile; using " +
-                                          (kind == rsl::ShaderKind::Light ? "no light" : "defaultsurface") +
-                                          "\n" + e.withSource());
-        return nullptr;
+        diagnostics_.error(
+            req.where, "shader \"" + name + "\" does not compile; using " +
+                           (kind == rsl::ShaderKind::Light ? "no light" : "defaultsurface") + "\n" +
+                           e.withSource());
+        return out;
     }
-    for (const std::string &d : found.tried) *tried += (tried->empty() ? "" : ", ") + d;
-    if (!found.source) {
-        *missing = true;
-        return nullptr;
-    }
+    for (const std::string &d : found.tried) out.tried += (out.tried.empty() ? "" : ", ") + d;
+    out.missing = !found.source;
     // Penumbra's own twin of a built-in shader: the built-in is the same and faster.
-    if (found.standard && preferBuiltin) return nullptr;
-    std::shared_ptr<const rsl::Program> program;
+    if (!found.source || (found.standard && preferBuiltin)) return out;
+    // The shader of that name, else the file's first of the kind asked for.
+    const rsl::FunctionDef *chosen = nullptr;
     for (const rsl::FunctionDef *d : rsl::shadersIn(found.source->unit()))
-        if (d->name == name || !program) {
-            if (d->kind != kind) continue;
-            program = found.source->program(d->name);
-            if (d->name == name) break;
-        }
-    if (!program) {
+        if (d->kind == kind && (!chosen || d->name == name)) chosen = d;
+    if (!chosen) {
         diagnostics_.error(req.where, found.path + " defines no " + rsl::shaderKindName(kind) +
                                           " shader; it is not used here");
-        return nullptr;
+        return out;
     }
-    *source = found.source;
-    return program;
+    out.source = found.source;
+    out.program = found.source->program(chosen->name);
+    std::vector<std::string> problems;
+    out.params = rsl::bindParams(*out.program, params, &problems);
+    for (const std::string &w : problems) diagnostics_.warning(req.where, w);
+    return out;
 }
 
 void RiContext::setSurface(const Request &req) {
@@ -53,21 +51,15 @@ void RiContext::setSurface(const Request &req) {
     std::string name = stringArg(req, &i);
     ParamList p = parseParamList(req, i, declarations_);
     std::shared_ptr<const SurfaceShader> shader = makeSurfaceShader(name, p);
-    std::shared_ptr<const rsl::ShaderSource> source;
-    bool missing = false;
-    std::string tried;
-    auto program =
-        findShader(req, name, rsl::ShaderKind::Surface, &source, shader != nullptr, &missing, &tried);
-    if (program) {
-        std::vector<std::string> problems;
-        auto bound = rsl::bindParams(*program, p, &problems);
-        for (const std::string &w : problems) diagnostics_.warning(req.where, w);
-        shader = rsl::makeRslSurface(source, program, std::move(bound), &diagnostics_, req.where);
+    FoundShader found = findShader(req, name, rsl::ShaderKind::Surface, p, shader != nullptr);
+    if (found.program) {
+        shader = rsl::makeRslSurface(found.source, found.program, std::move(found.params),
+                                     &diagnostics_, req.where);
     } else if (!shader) {
-        if (missing)
+        if (found.missing)
             diagnostics_.warningOnce("surface:" + name, req.where,
                                      "surface shader \"" + name + "\" not found (looked in " +
-                                         tried + "); using defaultsurface");
+                                         found.tried + "); using defaultsurface");
         shader = makeSurfaceShader("defaultsurface", ParamList{});
     }
     Attributes &a = mutableAttributes();

@@ -96,6 +96,9 @@ struct Options {
     // Option "limits" "texturememory" (KB, as PRMan's): the most texture tiles OIIO's cache
     // keeps in memory; past it, the least recently used tiles are dropped and read again.
     double textureMemoryKB = 256 * 1024;
+    // Option "limits" "shaderloop": the iterations a shader's loop may run per point before the
+    // frame ends with an error at the shader's line.
+    int shaderLoopLimit = 10000000;
     // Option "limits" "programtimeout" (s): how long a RunProgram may take to answer.
     double programTimeout = 30;
     std::map<std::string, std::vector<std::string>> searchPaths;

@@ -5,9 +5,6 @@
 #include <functional>
 #include <map>
 #include <memory>
-
-#include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,10 +15,10 @@
 
 namespace penumbra {
 
-// A light as the RI context declared it, in world space; its shader is built at frame set-up
-// (renderer/render/lightsetup), once the frame knows how it will be shadowed.
 class LightShader;
 
+// A light as the RI context declared it, in world space; its shader is built at frame set-up
+// (renderer/render/lightsetup), once the frame knows how it will be shadowed.
 struct LightInstance {
     std::string name;
     ParamList params;

@@ -39,6 +39,7 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
     ctx.shutterOpen = setup.shutterOpen, ctx.shutterClose = setup.shutterClose;
     ctx.specular = setup.specular;
     ctx.spaces = setup.spaces;
+    ctx.shaderLoopLimit = setup.shaderLoopLimit;
     attr.surface->shade(b, ctx);
 
     // Output variables, in the film's layout: geometric ones in camera space, normals unit

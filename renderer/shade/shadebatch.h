@@ -25,6 +25,7 @@ struct ShadingSetup {
     float shutterOpen = 0, shutterClose = 0;
     SpecularConvention specular = SpecularConvention::PRMan;
     const ShadingSpaces *spaces = nullptr;  // the frame's named coordinate systems
+    int shaderLoopLimit = 10000000;         // Option "limits" "shaderloop"
 };
 
 // Shades the points with the attributes' surface (Ci, Oi) and fills `channels` with the

@@ -39,41 +39,53 @@ enum class ExprKind {
 struct Expr {
     ExprKind kind;
     SourcePos pos;
-    std::string text;   // names, strings, call names, cast spaces
+    std::string text;  // names, strings, call names, cast spaces
     double number = 0;
-    std::string op;     // operator spelling
+    std::string op;  // operator spelling
     std::vector<ExprPtr> kids;
-    Type castType;      // Cast: the target type
+    Type castType;  // Cast: the target type
     bool hasSpace = false;
+    int depth = 1;  // of the tree below (the parser bounds it: the compiler recurses as deep)
 };
 
 struct VarDef {
     SourcePos pos;
     std::string name;
-    Type type;           // storage as written (Storage::Default when unqualified)
+    Type type;  // storage as written (Storage::Default when unqualified)
     bool output = false;
     bool isExtern = false;
-    ExprPtr init;        // may be null
+    ExprPtr init;  // may be null
 };
 
 struct FunctionDef;
 
 enum class StmtKind {
-    Expr, Decl, Block, If, While, For, Break, Continue, Return,
-    Illuminance, Illuminate, Solar, Function
+    Expr,
+    Decl,
+    Block,
+    If,
+    While,
+    For,
+    Break,
+    Continue,
+    Return,
+    Illuminance,
+    Illuminate,
+    Solar,
+    Function
 };
 
 struct Stmt {
     StmtKind kind;
     SourcePos pos;
-    ExprPtr expr;                 // Expr, If/While/For condition, Return value
-    std::vector<VarDef> vars;     // Decl
-    std::vector<StmtPtr> body;    // Block; If: then [, else]; loops: body; For: init, step
-    std::vector<ExprPtr> args;    // illuminance/illuminate/solar arguments
-    int levels = 1;               // break/continue N
+    ExprPtr expr;               // Expr, If/While/For condition, Return value
+    std::vector<VarDef> vars;   // Decl
+    std::vector<StmtPtr> body;  // Block; If: then [, else]; loops: body; For: init, step
+    std::vector<ExprPtr> args;  // illuminance/illuminate/solar arguments
+    int levels = 1;             // break/continue N
     std::unique_ptr<FunctionDef> function;  // a nested function definition
-    ExprPtr step;                 // For
-    StmtPtr init;                 // For
+    ExprPtr step;                           // For
+    StmtPtr init;                           // For
 };
 
 enum class ShaderKind { Surface, Light, Displacement, Volume, Imager, Function };

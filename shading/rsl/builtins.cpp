@@ -30,7 +30,8 @@ template <typename F>
 void map1(Exec &x, const Instr &in, F f) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]);
     const int c = x.slots(in.dst);
-    for (int k = 0; k < c; ++k) forLanes(x, x.varying(in.dst), [&](int i) { d.at(k, i) = f(a(k, i)); });
+    for (int k = 0; k < c; ++k)
+        forLanes(x, x.varying(in.dst), [&](int i) { d.at(k, i) = f(a(k, i)); });
 }
 template <typename F>
 void map2(Exec &x, const Instr &in, F f) {
@@ -47,12 +48,16 @@ void map3(Exec &x, const Instr &in, F f) {
         forLanes(x, x.varying(in.dst), [&](int i) { d.at(k, i) = f(a(k, i), b(k, i), e(k, i)); });
 }
 
-#define K1(NAME, EXPR) \
-    void NAME(Exec &x, const Instr &in) { map1(x, in, [](float a) { return EXPR; }); }
-#define K2(NAME, EXPR) \
-    void NAME(Exec &x, const Instr &in) { map2(x, in, [](float a, float b) { return EXPR; }); }
-#define K3(NAME, EXPR) \
-    void NAME(Exec &x, const Instr &in) { \
+#define K1(NAME, EXPR)                             \
+    void NAME(Exec &x, const Instr &in) {          \
+        map1(x, in, [](float a) { return EXPR; }); \
+    }
+#define K2(NAME, EXPR)                                      \
+    void NAME(Exec &x, const Instr &in) {                   \
+        map2(x, in, [](float a, float b) { return EXPR; }); \
+    }
+#define K3(NAME, EXPR)                                               \
+    void NAME(Exec &x, const Instr &in) {                            \
         map3(x, in, [](float a, float b, float c) { return EXPR; }); \
     }
 
@@ -99,7 +104,8 @@ void minMax(Exec &x, const Instr &in) {
     for (int k = 0; k < c; ++k)
         forLanes(x, x.varying(in.dst), [&](int i) {
             float m = a[0](k, i);
-            for (size_t j = 1; j < a.size(); ++j) m = Max ? std::max(m, a[j](k, i)) : std::min(m, a[j](k, i));
+            for (size_t j = 1; j < a.size(); ++j)
+                m = Max ? std::max(m, a[j](k, i)) : std::min(m, a[j](k, i));
             d.at(k, i) = m;
         });
 }
@@ -111,10 +117,7 @@ inline float gridDelta(Exec &x, const Arg &a, int k, int i, int dir) {
     if (x.gridNu <= 0 || a.is == 0) return 0;
     const int row = x.gridNu + 1;
     const int iu = i % row, iv = i / row;
-    if (dir == 0) {
-        if (x.gridNu == 0) return 0;
-        return iu < x.gridNu ? a(k, i + 1) - a(k, i) : a(k, i) - a(k, i - 1);
-    }
+    if (dir == 0) return iu < x.gridNu ? a(k, i + 1) - a(k, i) : a(k, i) - a(k, i - 1);
     if (x.gridNv == 0) return 0;
     return iv < x.gridNv ? a(k, i + row) - a(k, i) : a(k, i) - a(k, i - row);
 }
@@ -165,10 +168,6 @@ void kCalculateNormal(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]);
     const ShadingBatch *b = x.batch;
     forLanes(x, x.varying(in.dst), [&](int i) {
-        // Signed differences along u and v, so the cross product has the surface's handedness.
-        const int row = x.gridNu + 1;
-        float su = x.gridNu > 0 && i % row == x.gridNu ? 1.0f : 1.0f;
-        (void)su;
         Vec3 n = glm::cross(deltaTriple(x, a, i, 0), deltaTriple(x, a, i, 1));
         // Keep the side the renderer's Ng faces (orientation and handedness are decided there).
         if (b && b->Ng && b->dPdu && b->dPdv) {
@@ -187,7 +186,8 @@ void kFilterstep(Exec &x, const Instr &in) {
     for (size_t k = size_t(in.imm); k + 1 < in.args.size(); k += 2)
         if (x.str(in.args[k]) == "width") width = x.ptr(in.args[k + 1])[0];
     forLanes(x, x.varying(in.dst), [&](int i) {
-        float w = (std::fabs(gridDelta(x, v, 0, i, 0)) + std::fabs(gridDelta(x, v, 0, i, 1))) * width;
+        float w =
+            (std::fabs(gridDelta(x, v, 0, i, 0)) + std::fabs(gridDelta(x, v, 0, i, 1))) * width;
         float val = v(0, i);
         auto box = [&](float edge) {
             if (w <= 0) return float(val >= edge);
@@ -209,7 +209,8 @@ void kComp(Exec &x, const Instr &in) {
 }
 void kCompIndex(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), ix = x.arg(in.args[1]);
-    forLanes(x, x.varying(in.dst), [&](int i) { d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, 2), i); });
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, 2), i); });
 }
 template <int C>
 void kSetComp(Exec &x, const Instr &in) {
@@ -250,7 +251,8 @@ void kNormalize(Exec &x, const Instr &in) {
 }
 void kDistance(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), b = x.arg(in.args[1]);
-    forLanes(x, x.varying(in.dst), [&](int i) { d.at(0, i) = glm::length(triple(a, i) - triple(b, i)); });
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { d.at(0, i) = glm::length(triple(a, i) - triple(b, i)); });
 }
 void kPtlined(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), b = x.arg(in.args[1]), q = x.arg(in.args[2]);
@@ -328,21 +330,19 @@ void kDepth(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), p = x.arg(in.args[0]);
     const ShadingSpaces *s = x.ctx ? x.ctx->spaces : nullptr;
     Mat4 cam = s ? glm::inverse(s->worldFromCamera) : Mat4(1.0);
-    forLanes(x, x.varying(in.dst), [&](int i) { d.at(0, i) = transformPoint(cam, triple(p, i)).z; });
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { d.at(0, i) = transformPoint(cam, triple(p, i)).z; });
 }
 
 // ---- spaces ----
 bool worldFromSpace(Exec &x, const std::string &name, Mat4 *out) {
     if (name == "current" || name == "world") return *out = Mat4(1.0), true;
-    const ShadingBatch *b = x.batch;
-    if (name == "object") return *out = b && b->worldFromObject ? *b->worldFromObject : Mat4(1.0), true;
-    if (name == "shader")
-        return *out = b && b->worldFromShader   ? *b->worldFromShader
-                      : b && b->worldFromObject ? *b->worldFromObject
-                                                : Mat4(1.0),
-               true;
+    if (name == "object") return *out = x.worldFromObject ? *x.worldFromObject : Mat4(1.0), true;
+    if (name == "shader") return *out = x.worldFromShader ? *x.worldFromShader : Mat4(1.0), true;
     const ShadingSpaces *s = x.ctx ? x.ctx->spaces : nullptr;
-    if (!s) return *out = Mat4(1.0), name == "camera" || name == "screen" || name == "raster" || name == "NDC";
+    if (!s)
+        return *out = Mat4(1.0),
+               name == "camera" || name == "screen" || name == "raster" || name == "NDC";
     if (name == "camera" || name == "eye") return *out = s->worldFromCamera, true;
     if (name == "screen") return *out = s->worldFromScreen, true;
     if (name == "raster") return *out = s->worldFromRaster, true;
@@ -364,9 +364,12 @@ Mat4 spaceOrWarn(Exec &x, const Instr &in, const std::string &name) {
 enum class Xform { Point, Vector, Normal };
 Vec3 apply(const Mat4 &m, const Vec3 &v, Xform k) {
     switch (k) {
-        case Xform::Point: return transformPoint(m, v);
-        case Xform::Vector: return transformVector(m, v);
-        case Xform::Normal: return transformNormal(glm::transpose(glm::inverse(m)), v);
+        case Xform::Point:
+            return transformPoint(m, v);
+        case Xform::Vector:
+            return transformVector(m, v);
+        case Xform::Normal:
+            return transformNormal(glm::transpose(glm::inverse(m)), v);
     }
     return v;
 }
@@ -393,18 +396,19 @@ void kTransform(Exec &x, const Instr &in) {
         return transformBy(x, in, glm::inverse(wf), src, K);
     }
     if (n == 3 && isString(in.args[0]) && isString(in.args[1])) {
-        Mat4 from = spaceOrWarn(x, in, x.str(in.args[0])), to = spaceOrWarn(x, in, x.str(in.args[1]));
+        Mat4 from = spaceOrWarn(x, in, x.str(in.args[0])),
+             to = spaceOrWarn(x, in, x.str(in.args[1]));
         return transformBy(x, in, glm::inverse(to) * from, src, K);
     }
-    // A matrix operand: per point when it varies.
+    // A matrix operand, after the "from" space when one is named.
     int mreg = isMatrix(in.args[0]) ? in.args[0] : in.args[1];
     Mat4 from(1.0);
     if (n == 3) from = spaceOrWarn(x, in, x.str(in.args[0]));
-    Arg ma = x.arg(mreg), d = x.arg(in.dst), a = x.arg(src);
-    forLanes(x, x.varying(in.dst), [&](int i) {
-        Mat4 m = Mat4(matrixAt(ma, i)) * glm::inverse(Mat4(1.0)) * from;
-        setTriple(d, i, apply(m, triple(a, i), K));
-    });
+    Arg ma = x.arg(mreg);
+    if (!x.varying(mreg)) return transformBy(x, in, Mat4(matrixAt(ma, 0)) * from, src, K);
+    Arg d = x.arg(in.dst), a = x.arg(src);
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { setTriple(d, i, apply(Mat4(matrixAt(ma, i)) * from, triple(a, i), K)); });
 }
 
 // ---- colours ----
@@ -413,21 +417,30 @@ Vec3 hsvToRgb(Vec3 c) {
     int i = int(h) % 6;
     float f = h - std::floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
     switch (i) {
-        case 0: return {v, t, p};
-        case 1: return {q, v, p};
-        case 2: return {p, v, t};
-        case 3: return {p, q, v};
-        case 4: return {t, p, v};
-        default: return {v, p, q};
+        case 0:
+            return {v, t, p};
+        case 1:
+            return {q, v, p};
+        case 2:
+            return {p, v, t};
+        case 3:
+            return {p, q, v};
+        case 4:
+            return {t, p, v};
+        default:
+            return {v, p, q};
     }
 }
 Vec3 rgbToHsv(Vec3 c) {
     float mx = std::max({c.x, c.y, c.z}), mn = std::min({c.x, c.y, c.z}), d = mx - mn;
     float h = 0;
     if (d > 0) {
-        if (mx == c.x) h = (c.y - c.z) / d;
-        else if (mx == c.y) h = 2 + (c.z - c.x) / d;
-        else h = 4 + (c.x - c.y) / d;
+        if (mx == c.x)
+            h = (c.y - c.z) / d;
+        else if (mx == c.y)
+            h = 2 + (c.z - c.x) / d;
+        else
+            h = 4 + (c.x - c.y) / d;
         h /= 6;
         if (h < 0) h += 1;
     }
@@ -454,10 +467,10 @@ Vec3 rgbToHsl(Vec3 c) {
     return {rgbToHsv(c).x, s, l};
 }
 // Rec. 709 primaries, D65 white.
-const glm::mat3 kXyzFromRgb = glm::transpose(glm::mat3(0.4124f, 0.3576f, 0.1805f, 0.2126f, 0.7152f,
-                                                       0.0722f, 0.0193f, 0.1192f, 0.9505f));
-const glm::mat3 kYiqFromRgb = glm::transpose(glm::mat3(0.299f, 0.587f, 0.114f, 0.596f, -0.274f,
-                                                       -0.322f, 0.211f, -0.523f, 0.312f));
+const glm::mat3 kXyzFromRgb = glm::transpose(
+    glm::mat3(0.4124f, 0.3576f, 0.1805f, 0.2126f, 0.7152f, 0.0722f, 0.0193f, 0.1192f, 0.9505f));
+const glm::mat3 kYiqFromRgb = glm::transpose(
+    glm::mat3(0.299f, 0.587f, 0.114f, 0.596f, -0.274f, -0.322f, 0.211f, -0.523f, 0.312f));
 Vec3 toRgb(const std::string &space, Vec3 c) {
     if (space == "hsv") return hsvToRgb(c);
     if (space == "hsl") return hslToRgb(c);
@@ -485,7 +498,8 @@ void kCtransform(Exec &x, const Instr &in) {
     bool two = in.args.size() == 3;
     std::string from = two ? x.str(in.args[0]) : "rgb", to = x.str(in.args[two ? 1 : 0]);
     Arg d = x.arg(in.dst), a = x.arg(in.args.back());
-    forLanes(x, x.varying(in.dst), [&](int i) { setTriple(d, i, fromRgb(to, toRgb(from, triple(a, i)))); });
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { setTriple(d, i, fromRgb(to, toRgb(from, triple(a, i)))); });
 }
 
 // ---- matrices ----
@@ -495,8 +509,9 @@ void kDeterminant(Exec &x, const Instr &in) {
 }
 void kTranslate(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), m = x.arg(in.args[0]), v = x.arg(in.args[1]);
-    forLanes(x, x.varying(in.dst),
-             [&](int i) { setMatrix(d, i, matrixAt(m, i) * glm::translate(FMat4(1.0f), triple(v, i))); });
+    forLanes(x, x.varying(in.dst), [&](int i) {
+        setMatrix(d, i, matrixAt(m, i) * glm::translate(FMat4(1.0f), triple(v, i)));
+    });
 }
 void kRotateMatrix(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), m = x.arg(in.args[0]), a = x.arg(in.args[1]), v = x.arg(in.args[2]);
@@ -508,8 +523,9 @@ void kRotateMatrix(Exec &x, const Instr &in) {
 }
 void kScale(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), m = x.arg(in.args[0]), v = x.arg(in.args[1]);
-    forLanes(x, x.varying(in.dst),
-             [&](int i) { setMatrix(d, i, matrixAt(m, i) * glm::scale(FMat4(1.0f), triple(v, i))); });
+    forLanes(x, x.varying(in.dst), [&](int i) {
+        setMatrix(d, i, matrixAt(m, i) * glm::scale(FMat4(1.0f), triple(v, i)));
+    });
 }
 
 // ---- noise ----
@@ -518,31 +534,27 @@ template <int Kind>  // 0 noise, 1 pnoise, 2 cellnoise
 void kNoise(Exec &x, const Instr &in) {
     const Program &p = *x.program;
     const int outComps = x.comps(in.dst);
-    // The domain: the arguments before the periods (pnoise takes as many periods again).
-    std::vector<int> domain = in.args;
-    std::vector<int> periods;
-    if (Kind == 1) {
-        size_t half = in.args.size() / 2;
-        domain.assign(in.args.begin(), in.args.begin() + long(half));
-        periods.assign(in.args.begin() + long(half), in.args.end());
+    // The domain: the arguments before the periods (pnoise takes as many periods again); at
+    // most two arguments of at most four floats in all.
+    const int count = Kind == 1 ? int(in.args.size()) / 2 : int(in.args.size());
+    Arg args[2], periods[2];
+    int comps[2] = {0, 0}, dims = 0;
+    for (int a = 0; a < count; ++a) {
+        args[a] = x.arg(in.args[size_t(a)]);
+        if (Kind == 1) periods[a] = x.arg(in.args[size_t(a + count)]);
+        comps[a] = p.regs[size_t(in.args[size_t(a)])].type.components();
+        dims += comps[a];
     }
-    int dims = 0;
-    for (int r : domain) dims += p.regs[size_t(r)].type.components();
-    std::vector<Arg> args, parg;
-    for (int r : domain) args.push_back(x.arg(r));
-    for (int r : periods) parg.push_back(x.arg(r));
     Arg d = x.arg(in.dst);
     forLanes(x, x.varying(in.dst), [&](int i) {
         float pt[4] = {0, 0, 0, 0};
         int per[4] = {0, 0, 0, 0};
         int k = 0;
-        for (size_t a = 0; a < args.size(); ++a) {
-            int c = p.regs[size_t(domain[a])].type.components();
-            for (int j = 0; j < c && k < 4; ++j, ++k) {
+        for (int a = 0; a < count; ++a)
+            for (int j = 0; j < comps[a] && k < 4; ++j, ++k) {
                 pt[k] = args[a](j, i);
-                if (Kind == 1) per[k] = std::max(0, int(std::round(parg[a](j, i))));
+                if (Kind == 1) per[k] = std::max(0, int(std::round(periods[a](j, i))));
             }
-        }
         for (int c = 0; c < outComps; ++c) {
             uint32_t seed = uint32_t(c) * 7919u;
             d.at(c, i) = Kind == 2 ? cellNoise(dims, pt, seed)
@@ -586,7 +598,7 @@ void sumLights(Exec &x, const Instr &in, F f) {
         Color sum(0.0f);
         for (int k = 0; k < c.samples; ++k) {
             size_t at = size_t(k) * n + size_t(i);
-            sum += f(i, safeNormalize(c.L[at]), c.Cl[at]);
+            sum += f(i, c.Ln[at], c.Cl[at]);
         }
         setTriple(d, i, sum);
     });
@@ -638,15 +650,28 @@ TextureOptions textureOptions(Exec &x, const Instr &in) {
     for (size_t k = size_t(in.imm); k + 1 < in.args.size(); k += 2) {
         const std::string &name = x.str(in.args[k]);
         float v = x.ptr(in.args[k + 1])[0];
-        if (name == "blur") o.blur = v;
-        else if (name == "width") o.swidth = o.twidth = v;
-        else if (name == "swidth") o.swidth = v;
-        else if (name == "twidth") o.twidth = v;
-        else if (name == "fill") o.fill = v;
-        else if (name == "samples") o.samples = v;
-        else if (name == "bias") o.bias = v;
-        else if (name == "__channel") o.channel = int(v);
+        if (name == "blur")
+            o.blur = v;
+        else if (name == "width")
+            o.swidth = o.twidth = v;
+        else if (name == "swidth")
+            o.swidth = v;
+        else if (name == "twidth")
+            o.twidth = v;
+        else if (name == "fill")
+            o.fill = v;
+        else if (name == "samples")
+            o.samples = v;
+        else if (name == "bias")
+            o.bias = v;
+        else if (name == "__channel")
+            o.channel = int(v);
     }
+    // The texture service reads from a map's first channel.
+    if (o.channel != 0 && x.warnings)
+        x.warnings->push_back(in.pos.file + ":" + std::to_string(in.pos.line) +
+                              ": texture channels from " + std::to_string(o.channel) +
+                              " are not supported; reading from channel 0");
     return o;
 }
 
@@ -763,7 +788,8 @@ std::string formatValues(Exec &x, const Instr &in, size_t first, int lane) {
             if (conv == 'd' || conv == 'i')
                 std::snprintf(buf, sizeof buf, fmt.c_str(), int(a(c, li)));
             else
-                std::snprintf(buf, sizeof buf, (spec.size() > 1 ? fmt : std::string("%g")).c_str(), a(c, li));
+                std::snprintf(buf, sizeof buf, (spec.size() > 1 ? fmt : std::string("%g")).c_str(),
+                              a(c, li));
             out += buf;
         }
     }
@@ -791,16 +817,15 @@ void kMatch(Exec &x, const Instr &in) {
 }
 
 // ---- queries and message passing (what the renderer can answer) ----
+// rendererinfo answers "renderer" and "version"; the other queries and messages find nothing.
 void kQuery(Exec &x, const Instr &in) {
-    const std::string &name = x.str(in.args[0]);
-    int out = in.args[1];
-    const Register &reg = x.program->regs[size_t(out)];
     bool found = false;
     if (in.text == "rendererinfo") {
-        if (name == "renderer" && reg.type.base == Base::String) x.strRef(out) = "Penumbra", found = true;
-        if (name == "version" && reg.type.base == Base::Float) x.ptr(out)[0] = 0.1f, found = true;
-    } else if (in.text == "option" && x.ctx && x.ctx->spaces && name == "Format") {
-        found = false;
+        const std::string &name = x.str(in.args[0]);
+        const int out = in.args[1];
+        const Base base = x.program->regs[size_t(out)].type.base;
+        if (name == "renderer" && base == Base::String) x.strRef(out) = "Penumbra", found = true;
+        if (name == "version" && base == Base::Float) x.ptr(out)[0] = 0.1f, found = true;
     }
     forLanes(x, x.varying(in.dst), [&](int i) { x.arg(in.dst).at(0, i) = float(found); });
 }
@@ -865,7 +890,7 @@ void kOcclusion(Exec &x, const Instr &in) {
         return;
     }
     // Cosine-weighted directions about N, stratified and hashed from the point.
-    const int samples = std::clamp(int(S(0, x.varying(in.args[2]) ? 0 : 0)), 1, 1024);
+    const int samples = std::clamp(int(S(0, 0)), 1, 1024);  // (the first point's count)
     std::vector<ShadowRay> rays;
     std::vector<int> lane;
     forLanes(x, true, [&](int i) {
@@ -900,19 +925,24 @@ struct SplineBasis {
     int step;
 };
 SplineBasis basisByName(const std::string &name) {
-    const float cr[16] = {-0.5f, 1.5f, -1.5f, 0.5f, 1, -2.5f, 2, -0.5f, -0.5f, 0, 0.5f, 0, 0, 1, 0, 0};
+    const float cr[16] = {-0.5f, 1.5f, -1.5f, 0.5f, 1, -2.5f, 2, -0.5f,
+                          -0.5f, 0,    0.5f,  0,    0, 1,     0, 0};
     const float bz[16] = {-1, 3, -3, 1, 3, -6, 3, 0, -3, 3, 0, 0, 1, 0, 0, 0};
     const float bs[16] = {-1 / 6.f, 3 / 6.f, -3 / 6.f, 1 / 6.f, 3 / 6.f, -6 / 6.f, 3 / 6.f, 0,
-                          -3 / 6.f, 0, 3 / 6.f, 0, 1 / 6.f, 4 / 6.f, 1 / 6.f, 0};
+                          -3 / 6.f, 0,       3 / 6.f,  0,       1 / 6.f, 4 / 6.f,  1 / 6.f, 0};
     const float he[16] = {2, 1, -2, 1, -3, -2, 3, -1, 0, 1, 0, 0, 1, 0, 0, 0};
     const float li[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, -1, 1, 0, 0, 1, 0, 0};
     SplineBasis b{};
     const float *src = cr;
     b.step = 1;
-    if (name == "bezier") src = bz, b.step = 3;
-    else if (name == "bspline" || name == "b-spline") src = bs;
-    else if (name == "hermite") src = he, b.step = 2;
-    else if (name == "linear") src = li;
+    if (name == "bezier")
+        src = bz, b.step = 3;
+    else if (name == "bspline" || name == "b-spline")
+        src = bs;
+    else if (name == "hermite")
+        src = he, b.step = 2;
+    else if (name == "linear")
+        src = li;
     std::copy(src, src + 16, b.m);
     return b;
 }
@@ -951,22 +981,18 @@ void kSpline(Exec &x, const Instr &in) {
     Arg u = x.arg(in.args[first]);
     const int comps = x.comps(in.dst);
     Arg d = x.arg(in.dst);
+    // The control values: the arguments after u, or the elements of one array (spline(u, a)).
     std::vector<Arg> cvs;
-    std::vector<int> arrayLen;
-    for (size_t k = first + 1; k < in.args.size(); ++k) cvs.push_back(x.arg(in.args[k]));
-    // The array form: spline(u, array).
-    int arrayReg = -1;
-    if (in.args.size() == first + 2 && p.regs[size_t(in.args[first + 1])].type.arraySize > 0)
-        arrayReg = in.args[first + 1];
+    const int arrayLength =
+        in.args.size() == first + 2 ? p.regs[size_t(in.args[first + 1])].type.arraySize : 0;
+    if (arrayLength > 0)
+        for (int e = 0; e < arrayLength; ++e) cvs.push_back(x.arg(in.args[first + 1], e));
+    else
+        for (size_t k = first + 1; k < in.args.size(); ++k) cvs.push_back(x.arg(in.args[k]));
+    std::vector<float> cv(cvs.size());  // one point's values of one component
     forLanes(x, x.varying(in.dst), [&](int i) {
         for (int c = 0; c < comps; ++c) {
-            std::vector<float> cv;
-            if (arrayReg >= 0) {
-                int len = p.regs[size_t(arrayReg)].type.arraySize;
-                for (int e = 0; e < len; ++e) cv.push_back(x.arg(arrayReg, e)(c, i));
-            } else {
-                for (const Arg &a : cvs) cv.push_back(a(c, i));
-            }
+            for (size_t k = 0; k < cvs.size(); ++k) cv[k] = cvs[k](c, i);
             d.at(c, i) = evalSpline(b, u(0, i), cv);
         }
     });
@@ -988,7 +1014,10 @@ bool isColorSpace(const std::string &n) {
 
 void castPoint(Exec &x, const Instr &in) {
     Mat4 m = spaceOrWarn(x, in, in.text);
-    transformBy(x, in, m, in.args[0], in.imm == 0 ? Xform::Point : in.imm == 1 ? Xform::Vector : Xform::Normal);
+    transformBy(x, in, m, in.args[0],
+                in.imm == 0   ? Xform::Point
+                : in.imm == 1 ? Xform::Vector
+                              : Xform::Normal);
 }
 
 void castMatrix(Exec &x, const Instr &in) {
@@ -1006,40 +1035,67 @@ void castColor(Exec &x, const Instr &in) {
 const std::vector<Builtin> &builtinTable() {
     static const std::vector<Builtin> table = {
         // math
-        {"abs", "g", "g", kAbs, Pure},            {"floor", "g", "g", kFloor, Pure},
-        {"ceil", "g", "g", kCeil, Pure},          {"round", "g", "g", kRound, Pure},
-        {"sign", "g", "g", kSign, Pure},          {"sqrt", "g", "g", kSqrt, Pure},
-        {"inversesqrt", "g", "g", kInvSqrt, Pure}, {"exp", "g", "g", kExp, Pure},
-        {"log", "g", "g", kLog, Pure},            {"log", "f", "ff", kLogBase, Pure},
-        {"sin", "g", "g", kSin, Pure},            {"cos", "g", "g", kCos, Pure},
-        {"tan", "g", "g", kTan, Pure},            {"asin", "g", "g", kAsin, Pure},
-        {"acos", "g", "g", kAcos, Pure},          {"atan", "g", "g", kAtan, Pure},
-        {"atan", "f", "ff", kAtan2, Pure},        {"radians", "g", "g", kRadians, Pure},
-        {"degrees", "g", "g", kDegrees, Pure},    {"pow", "g", "gg", kPow, Pure},
-        {"mod", "g", "gg", kMod, Pure},           {"step", "g", "gg", kStep, Pure},
-        {"min", "g", "gg.", minMax<false>, Pure}, {"max", "g", "gg.", minMax<true>, Pure},
-        {"clamp", "g", "ggg", kClamp, Pure},      {"mix", "g", "ggf", kMix, Pure},
-        {"mix", "g", "ggg", kMix, Pure},          {"smoothstep", "g", "ggg", kSmoothstep, Pure},
+        {"abs", "g", "g", kAbs, Pure},
+        {"floor", "g", "g", kFloor, Pure},
+        {"ceil", "g", "g", kCeil, Pure},
+        {"round", "g", "g", kRound, Pure},
+        {"sign", "g", "g", kSign, Pure},
+        {"sqrt", "g", "g", kSqrt, Pure},
+        {"inversesqrt", "g", "g", kInvSqrt, Pure},
+        {"exp", "g", "g", kExp, Pure},
+        {"log", "g", "g", kLog, Pure},
+        {"log", "f", "ff", kLogBase, Pure},
+        {"sin", "g", "g", kSin, Pure},
+        {"cos", "g", "g", kCos, Pure},
+        {"tan", "g", "g", kTan, Pure},
+        {"asin", "g", "g", kAsin, Pure},
+        {"acos", "g", "g", kAcos, Pure},
+        {"atan", "g", "g", kAtan, Pure},
+        {"atan", "f", "ff", kAtan2, Pure},
+        {"radians", "g", "g", kRadians, Pure},
+        {"degrees", "g", "g", kDegrees, Pure},
+        {"pow", "g", "gg", kPow, Pure},
+        {"mod", "g", "gg", kMod, Pure},
+        {"step", "g", "gg", kStep, Pure},
+        {"min", "g", "gg.", minMax<false>, Pure},
+        {"max", "g", "gg.", minMax<true>, Pure},
+        {"clamp", "g", "ggg", kClamp, Pure},
+        {"mix", "g", "ggf", kMix, Pure},
+        {"mix", "g", "ggg", kMix, Pure},
+        {"smoothstep", "g", "ggg", kSmoothstep, Pure},
         {"filterstep", "f", "ff", kFilterstep, NeedsDerivs | OptionalPairs},
         {"filterstep", "f", "fff", kFilterstep, NeedsDerivs | OptionalPairs},
-        {"spline", "g", "fg.", kSpline, Pure},    {"spline", "g", "sfg.", kSpline, Pure},
+        {"spline", "g", "fg.", kSpline, Pure},
+        {"spline", "g", "sfg.", kSpline, Pure},
+        {"spline", "g", "fA", kSpline, Pure},
+        {"spline", "g", "sfA", kSpline, Pure},
         // geometry
-        {"xcomp", "f", "T", kComp<0>, Pure},      {"ycomp", "f", "T", kComp<1>, Pure},
-        {"zcomp", "f", "T", kComp<2>, Pure},      {"comp", "f", "Tf", kCompIndex, Pure},
+        {"xcomp", "f", "T", kComp<0>, Pure},
+        {"ycomp", "f", "T", kComp<1>, Pure},
+        {"zcomp", "f", "T", kComp<2>, Pure},
+        {"comp", "f", "Tf", kCompIndex, Pure},
         {"comp", "f", "mff", kMatComp, Pure},
-        {"setxcomp", "x", "&tf", kSetComp<0>, 0}, {"setycomp", "x", "&tf", kSetComp<1>, 0},
-        {"setzcomp", "x", "&tf", kSetComp<2>, 0}, {"setcomp", "x", "&Tff", kSetCompIndex, 0},
+        {"setxcomp", "x", "&tf", kSetComp<0>, 0},
+        {"setycomp", "x", "&tf", kSetComp<1>, 0},
+        {"setzcomp", "x", "&tf", kSetComp<2>, 0},
+        {"setcomp", "x", "&Tff", kSetCompIndex, 0},
         {"setcomp", "x", "&mfff", kMatSetComp, 0},
-        {"length", "f", "t", kLength, Pure},      {"normalize", "t", "t", kNormalize, Pure},
-        {"distance", "f", "pp", kDistance, Pure}, {"ptlined", "f", "ppp", kPtlined, Pure},
+        {"length", "f", "t", kLength, Pure},
+        {"normalize", "t", "t", kNormalize, Pure},
+        {"distance", "f", "pp", kDistance, Pure},
+        {"ptlined", "f", "ppp", kPtlined, Pure},
         {"faceforward", "t", "tt", kFaceforward, Pure},
         {"faceforward", "t", "ttt", kFaceforward, Pure},
-        {"reflect", "v", "vv", kReflect, Pure},   {"refract", "v", "vvf", kRefract, Pure},
-        {"fresnel", "x", "vvf&f&f", kFresnel, 0}, {"fresnel", "x", "vvf&f&f&v&v", kFresnel, 0},
+        {"reflect", "v", "vv", kReflect, Pure},
+        {"refract", "v", "vvf", kRefract, Pure},
+        {"fresnel", "x", "vvf&f&f", kFresnel, 0},
+        {"fresnel", "x", "vvf&f&f&v&v", kFresnel, 0},
         {"rotate", "p", "pfpp", kRotatePoint, Pure},
-        {"area", "f", "p", kArea, NeedsDerivs},   {"depth", "f", "p", kDepth, SpaceName},
+        {"area", "f", "p", kArea, NeedsDerivs},
+        {"depth", "f", "p", kDepth, SpaceName},
         {"calculatenormal", "n", "p", kCalculateNormal, NeedsDerivs},
-        {"Du", "g", "g", kD<0>, NeedsDerivs},     {"Dv", "g", "g", kD<1>, NeedsDerivs},
+        {"Du", "g", "g", kD<0>, NeedsDerivs},
+        {"Dv", "g", "g", kD<1>, NeedsDerivs},
         {"Deriv", "g", "gf", kDeriv, NeedsDerivs},
         {"transform", "p", "sp", kTransform<Xform::Point>, SpaceName},
         {"transform", "p", "ssp", kTransform<Xform::Point>, SpaceName},
@@ -1061,12 +1117,18 @@ const std::vector<Builtin> &builtinTable() {
         {"rotate", "m", "mfv", kRotateMatrix, Pure},
         {"scale", "m", "mp", kScale, Pure},
         // noise
-        {"noise", "r", "f", kNoise<0>, Pure},     {"noise", "r", "ff", kNoise<0>, Pure},
-        {"noise", "r", "t", kNoise<0>, Pure},     {"noise", "r", "tf", kNoise<0>, Pure},
-        {"pnoise", "r", "ff", kNoise<1>, Pure},   {"pnoise", "r", "ffff", kNoise<1>, Pure},
-        {"pnoise", "r", "tt", kNoise<1>, Pure},   {"pnoise", "r", "tftf", kNoise<1>, Pure},
-        {"cellnoise", "r", "f", kNoise<2>, Pure}, {"cellnoise", "r", "ff", kNoise<2>, Pure},
-        {"cellnoise", "r", "t", kNoise<2>, Pure}, {"cellnoise", "r", "tf", kNoise<2>, Pure},
+        {"noise", "r", "f", kNoise<0>, Pure},
+        {"noise", "r", "ff", kNoise<0>, Pure},
+        {"noise", "r", "t", kNoise<0>, Pure},
+        {"noise", "r", "tf", kNoise<0>, Pure},
+        {"pnoise", "r", "ff", kNoise<1>, Pure},
+        {"pnoise", "r", "ffff", kNoise<1>, Pure},
+        {"pnoise", "r", "tt", kNoise<1>, Pure},
+        {"pnoise", "r", "tftf", kNoise<1>, Pure},
+        {"cellnoise", "r", "f", kNoise<2>, Pure},
+        {"cellnoise", "r", "ff", kNoise<2>, Pure},
+        {"cellnoise", "r", "t", kNoise<2>, Pure},
+        {"cellnoise", "r", "tf", kNoise<2>, Pure},
         {"random", "r", "", kRandom, AlwaysVarying},
         // lighting
         {"ambient", "c", "", kAmbient, NeedsLights | AlwaysVarying},
@@ -1086,11 +1148,16 @@ const std::vector<Builtin> &builtinTable() {
         {"concat", "s", "ss.", kConcat, Pure},
         {"match", "f", "ss", kMatch, Pure},
         // queries and messages
-        {"attribute", "f", "s&a", kQuery, 0},     {"option", "f", "s&a", kQuery, 0},
-        {"rendererinfo", "f", "s&a", kQuery, 0},  {"textureinfo", "f", "ss&a", kQuery, 0},
-        {"surface", "f", "s&a", kQuery, 0},       {"displacement", "f", "s&a", kQuery, 0},
-        {"lightsource", "f", "s&a", kQuery, 0},   {"atmosphere", "f", "s&a", kQuery, 0},
-        {"incident", "f", "s&a", kQuery, 0},      {"opposite", "f", "s&a", kQuery, 0},
+        {"attribute", "f", "s&a", kQuery, 0},
+        {"option", "f", "s&a", kQuery, 0},
+        {"rendererinfo", "f", "s&a", kQuery, 0},
+        {"textureinfo", "f", "ss&a", kQuery, 0},
+        {"surface", "f", "s&a", kQuery, 0},
+        {"displacement", "f", "s&a", kQuery, 0},
+        {"lightsource", "f", "s&a", kQuery, 0},
+        {"atmosphere", "f", "s&a", kQuery, 0},
+        {"incident", "f", "s&a", kQuery, 0},
+        {"opposite", "f", "s&a", kQuery, 0},
         // rays
         {"trace", "c", "pv", kTrace, AlwaysVarying},
         {"transmission", "c", "pp", kTransmission, AlwaysVarying},

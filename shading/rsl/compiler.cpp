@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <functional>
 #include <map>
 #include <set>
 
@@ -54,20 +54,26 @@ struct GlobalInfo {
     bool varying;
 };
 
-// The globals each kind of shader sees (RI 3.2 chapter 12), all in the shading (world) space.
-std::vector<GlobalInfo> globalsFor(ShaderKind k) {
-    std::vector<GlobalInfo> common = {
-        {"P", Base::Point, true},      {"N", Base::Normal, true},     {"Ng", Base::Normal, true},
-        {"dPdu", Base::Vector, true},  {"dPdv", Base::Vector, true},  {"u", Base::Float, true},
-        {"v", Base::Float, true},      {"du", Base::Float, true},     {"dv", Base::Float, true},
-        {"s", Base::Float, true},      {"t", Base::Float, true},      {"I", Base::Vector, true},
-        {"E", Base::Point, false},     {"Cs", Base::Color, true},     {"Os", Base::Color, true},
-        {"Ci", Base::Color, true},     {"Oi", Base::Color, true},     {"L", Base::Vector, true},
-        {"Cl", Base::Color, true},     {"Ol", Base::Color, true},     {"time", Base::Float, true},
-        {"dtime", Base::Float, false}, {"dPdtime", Base::Vector, true},
-        {"ncomps", Base::Float, false}, {"alpha", Base::Float, true}};
-    if (k == ShaderKind::Light) common.push_back({"Ps", Base::Point, true});
-    return common;
+// The globals shaders see (RI 3.2 chapter 12), all in the shading (world) space; Ps (the
+// surface point a light shines on) only in light shaders.
+const GlobalInfo *findGlobalInfo(const std::string &name, ShaderKind k) {
+    static const GlobalInfo table[] = {
+        {"P", Base::Point, true},        {"N", Base::Normal, true},
+        {"Ng", Base::Normal, true},      {"dPdu", Base::Vector, true},
+        {"dPdv", Base::Vector, true},    {"u", Base::Float, true},
+        {"v", Base::Float, true},        {"du", Base::Float, true},
+        {"dv", Base::Float, true},       {"s", Base::Float, true},
+        {"t", Base::Float, true},        {"I", Base::Vector, true},
+        {"E", Base::Point, false},       {"Cs", Base::Color, true},
+        {"Os", Base::Color, true},       {"Ci", Base::Color, true},
+        {"Oi", Base::Color, true},       {"L", Base::Vector, true},
+        {"Cl", Base::Color, true},       {"Ol", Base::Color, true},
+        {"time", Base::Float, true},     {"dtime", Base::Float, false},
+        {"dPdtime", Base::Vector, true}, {"ncomps", Base::Float, false},
+        {"alpha", Base::Float, true},    {"Ps", Base::Point, true}};
+    for (const GlobalInfo &g : table)
+        if (name == g.name) return name != "Ps" || k == ShaderKind::Light ? &g : nullptr;
+    return nullptr;
 }
 
 bool returnsSomewhere(const Stmt &s) {
@@ -123,8 +129,10 @@ class Compiler {
         // Parameters: uniform unless declared varying, bound varying, or assigned varying.
         scopes_.emplace_back();
         for (const VarDef &p : shader_.params) {
-            if (p.type.arraySize < 0) throw CompileError(p.pos, "a shader parameter needs a length");
-            bool varying = p.type.storage == Storage::Varying || opts_.varyingParams.count(p.name) ||
+            if (p.type.arraySize < 0)
+                throw CompileError(p.pos, "a shader parameter needs a length");
+            bool varying = p.type.storage == Storage::Varying ||
+                           opts_.varyingParams.count(p.name) ||
                            (p.type.storage == Storage::Default && inf_.varying.count(&p));
             int reg = newReg(p.type, varying, p.name);
             Symbol sym{reg, regType(reg), &p, p.type.storage == Storage::Uniform, false, p.name};
@@ -132,15 +140,16 @@ class Compiler {
             Parameter param{p.name, regType(reg), reg, p.output, {}};
             if (p.init) {
                 cur_ = &param.init;
-                assign(sym, nullptr, exprAs(*p.init, p.type), p.pos);
+                if (p.init->kind == ExprKind::ArrayInit)
+                    arrayInit(sym, *p.init);
+                else
+                    assign(sym, nullptr, exprAs(*p.init, p.type), p.pos);
             }
             if (p.name == "__category" && p.init && p.init->kind == ExprKind::String)
                 prog_->category = p.init->text;
             prog_->params.push_back(std::move(param));
         }
         scopes_.emplace_back();
-        scopes_.back().barrier = false;
-        cur_ = &prog_->body;
         // The body is a scope of its own, so that `return` leaves it.
         Node scope;
         scope.kind = NodeKind::Scope;
@@ -270,7 +279,8 @@ class Compiler {
                 x.strings[size_t(r)] = reg.strings;
                 x.strings[size_t(r)].resize(size_t(std::max(1, reg.type.arraySize)));
             } else {
-                std::copy(reg.init.begin(), reg.init.end(), x.arena.begin() + long(x.offset[size_t(r)]));
+                std::copy(reg.init.begin(), reg.init.end(),
+                          x.arena.begin() + long(x.offset[size_t(r)]));
             }
         }
         x.mask.setAll(1);
@@ -285,36 +295,36 @@ class Compiler {
     }
 
     // ---- names ----
+    // Innermost first; a function's barrier hides the caller's variables unless the function
+    // declared the name extern (in any of its blocks). Scope 0 (globals) is always seen.
     Symbol *lookupVar(const std::string &name) {
-        bool crossed = false;
+        bool crossed = false, isExtern = false;
         for (size_t k = scopes_.size(); k-- > 0;) {
             Scope &s = scopes_[k];
             auto it = s.vars.find(name);
             if (it != s.vars.end() && (!crossed || k == 0)) return &it->second;
-            if (s.externs.count(name)) crossed = false;  // extern: look past the barrier
-            else if (s.barrier) crossed = true;
+            isExtern = isExtern || s.externs.count(name) > 0;
+            if (s.barrier && !isExtern) crossed = true;
         }
         return nullptr;
     }
 
-    Symbol *global(const std::string &name, const SourcePos &pos) {
-        (void)pos;
+    // A global variable, made on first use (the program binds only the globals it names).
+    Symbol *global(const std::string &name) {
         Scope &g = scopes_.front();
         auto it = g.vars.find(name);
         if (it != g.vars.end()) return &it->second;
-        for (const GlobalInfo &info : globalsFor(shader_.kind)) {
-            if (name != info.name) continue;
-            int reg = newReg(Type{info.base}, info.varying, name);
-            prog_->globals.push_back({name, reg, false});
-            Symbol sym{reg, regType(reg), nullptr, false, true, name};
-            return &(g.vars[name] = sym);
-        }
-        return nullptr;
+        const GlobalInfo *info = findGlobalInfo(name, shader_.kind);
+        if (!info) return nullptr;
+        int reg = newReg(Type{info->base}, info->varying, name);
+        prog_->globals.push_back({name, reg, false});
+        Symbol sym{reg, regType(reg), nullptr, false, true, name};
+        return &(g.vars[name] = sym);
     }
 
     Symbol &resolve(const std::string &name, const SourcePos &pos) {
         if (Symbol *s = lookupVar(name)) return *s;
-        if (Symbol *s = global(name, pos)) return *s;
+        if (Symbol *s = global(name)) return *s;
         throw CompileError(pos, "undefined name '" + name + "'");
     }
 
@@ -330,27 +340,23 @@ class Compiler {
         const Type &t = v.type;
         if (want.base == Base::String || t.base == Base::String) {
             if (want.base == t.base && want.arraySize == t.arraySize) return v;
-            throw CompileError(pos, std::string(what) + ": cannot use a " + typeName(t) +
-                                        " as a " + typeName(want));
+            throw CompileError(pos, std::string(what) + ": cannot use a " + typeName(t) + " as a " +
+                                        typeName(want));
         }
         if (want.isArray() || t.isArray()) {
             if (want.base == t.base && (want.arraySize == t.arraySize || want.arraySize < 0))
                 return v;
-            throw CompileError(pos, std::string(what) + ": cannot use a " + typeName(t) +
-                                        " as a " + typeName(want));
+            throw CompileError(pos, std::string(what) + ": cannot use a " + typeName(t) + " as a " +
+                                        typeName(want));
         }
         if (want.base == t.base) return v;
-        bool ok = (t.base == Base::Float && want.base != Base::Void) ||
-                  (t.isTriple() && want.isTriple());
+        bool ok =
+            (t.base == Base::Float && want.base != Base::Void) || (t.isTriple() && want.isTriple());
         if (!ok)
             throw CompileError(pos, std::string(what) + ": cannot use a " + typeName(t) + " as a " +
                                         typeName(want));
-        if (t.isTriple() && want.isTriple()) {
-            // Same floats, another name: retype through a copy only when it is a variable.
-            Value out = makeTemp(want.base, v.varying);
-            emit(ops::copy, out.reg, {v.reg}, pos);
-            return out;
-        }
+        if (t.isTriple() && want.isTriple())  // the same floats under another name: no copy
+            return Value{v.reg, Type{want.base}, v.varying};
         Value out = makeTemp(want.base, v.varying);
         if (want.base == Base::Matrix) {
             // A float as a matrix is that float times the identity.
@@ -371,12 +377,13 @@ class Compiler {
     void checkStorage(Symbol &target, const Value &v, const SourcePos &pos) {
         bool needVarying = v.varying || varyingCtx_ > 0;
         if (!needVarying || isVarying(target.reg)) return;
-        if (target.fixedUniform || target.global)
-            throw CompileError(pos, std::string(v.varying ? "a varying value assigned to the "
-                                                            : "the uniform variable '") +
-                                        (v.varying ? "uniform variable '" + target.name + "'"
-                                                   : target.name + "' assigned under a varying "
-                                                                   "condition"));
+        if (target.fixedUniform || target.global) {
+            if (v.varying)
+                throw CompileError(
+                    pos, "a varying value assigned to the uniform variable '" + target.name + "'");
+            throw CompileError(pos, "the uniform variable '" + target.name +
+                                        "' assigned under a varying condition");
+        }
         inf_.mark(inf_.varying, target.decl);
     }
 
@@ -412,21 +419,31 @@ class Compiler {
     // ---- expressions ----
     Value expr(const Expr &e) {
         switch (e.kind) {
-            case ExprKind::Number: return constFloat(float(e.number));
-            case ExprKind::String: return constString(e.text);
+            case ExprKind::Number:
+                return constFloat(float(e.number));
+            case ExprKind::String:
+                return constString(e.text);
             case ExprKind::Name: {
                 if (e.text == "PI" && !lookupVar("PI")) return constFloat(float(M_PI));
                 Symbol &s = resolve(e.text, e.pos);
                 return valueOf(s.reg);
             }
-            case ExprKind::Unary: return unaryExpr(e);
-            case ExprKind::Binary: return binaryExpr(e);
-            case ExprKind::Assign: return assignExpr(e);
-            case ExprKind::Ternary: return ternaryExpr(e);
-            case ExprKind::Call: return call(e);
-            case ExprKind::Cast: return castExpr(e);
-            case ExprKind::Tuple: return tupleExpr(e);
-            case ExprKind::Index: return indexExpr(e);
+            case ExprKind::Unary:
+                return unaryExpr(e);
+            case ExprKind::Binary:
+                return binaryExpr(e);
+            case ExprKind::Assign:
+                return assignExpr(e);
+            case ExprKind::Ternary:
+                return ternaryExpr(e);
+            case ExprKind::Call:
+                return call(e);
+            case ExprKind::Cast:
+                return castExpr(e);
+            case ExprKind::Tuple:
+                return tupleExpr(e);
+            case ExprKind::Index:
+                return indexExpr(e);
             case ExprKind::ArrayInit:
                 throw CompileError(e.pos, "an array initialiser {...} belongs in a declaration");
         }
@@ -458,8 +475,8 @@ class Compiler {
         const bool varying = a.varying || b.varying;
         const Type &ta = a.type, &tb = b.type;
         auto bad = [&]() {
-            return CompileError(pos, "'" + op + "' does not apply to " + typeName(ta) + " and " +
-                                         typeName(tb));
+            return CompileError(
+                pos, "'" + op + "' does not apply to " + typeName(ta) + " and " + typeName(tb));
         };
         if (ta.isArray() || tb.isArray()) throw bad();
         if (ta.isString() || tb.isString()) {
@@ -480,8 +497,10 @@ class Compiler {
         }
         if (op == "<" || op == ">" || op == "<=" || op == ">=") {
             if (!ta.isFloat() || !tb.isFloat()) throw bad();
-            Kernel k = op == "<" ? ops::less : op == ">" ? ops::greater
-                       : op == "<=" ? ops::lessEqual : ops::greaterEqual;
+            Kernel k = op == "<"    ? ops::less
+                       : op == ">"  ? ops::greater
+                       : op == "<=" ? ops::lessEqual
+                                    : ops::greaterEqual;
             Value out = makeTemp(Base::Float, varying);
             emit(k, out.reg, {a.reg, b.reg}, pos);
             return out;
@@ -503,12 +522,16 @@ class Compiler {
             if (ta.isTriple() || tb.isTriple()) throw bad();
             Value out = makeTemp(Base::Matrix, varying);
             if (ta.isMatrix() && tb.isMatrix() && (op == "*" || op == "/")) {
-                emit(op == "*" ? ops::matrixMultiply : ops::matrixDivide, out.reg, {a.reg, b.reg}, pos);
+                emit(op == "*" ? ops::matrixMultiply : ops::matrixDivide, out.reg, {a.reg, b.reg},
+                     pos);
                 return out;
             }
             if ((op == "+" || op == "-") && !(ta.isMatrix() && tb.isMatrix())) throw bad();
             if (op == "/" && !tb.isFloat()) throw bad();
-            Kernel k = op == "+" ? ops::add : op == "-" ? ops::sub : op == "*" ? ops::mul : ops::div;
+            Kernel k = op == "+"   ? ops::add
+                       : op == "-" ? ops::sub
+                       : op == "*" ? ops::mul
+                                   : ops::div;
             emit(k, out.reg, {a.reg, b.reg}, pos);
             return out;
         }
@@ -563,18 +586,13 @@ class Compiler {
             ix.pos = init.pos;
             if (target.type.base == Base::String) {
                 v = convert(v, target.type.element(), init.pos, "array value");
-                emit(stringIndexSet, target.reg, {constFloat(float(k)).reg, v.reg}, init.pos, false,
-                     target.type.arraySize);
+                emit(ops::stringIndexSet, target.reg, {constFloat(float(k)).reg, v.reg}, init.pos,
+                     false, target.type.arraySize);
                 markWritten(target);
                 continue;
             }
             assign(target, &ix, v, init.pos);
         }
-    }
-
-    static void stringIndexSet(Exec &x, const Instr &in) {
-        int e = std::clamp(int(x.ptr(in.args[0])[0]), 0, in.imm - 1);
-        x.strRef(in.dst, e) = x.str(in.args[1]);
     }
 
     Value ternaryExpr(const Expr &e) {
@@ -652,30 +670,28 @@ class Compiler {
         if (want.base == Base::String || want.base == Base::Void)
             throw CompileError(e.pos, "no cast to " + std::string(baseName(want.base)));
         if (v.type.isString() || v.type.isArray())
-            throw CompileError(e.pos, "cannot cast a " + typeName(v.type) + " to " +
-                                          baseName(want.base));
+            throw CompileError(e.pos,
+                               "cannot cast a " + typeName(v.type) + " to " + baseName(want.base));
         if (want.base == Base::Float) {
-            if (!v.type.isFloat()) throw CompileError(e.pos, "cannot cast a " + typeName(v.type) + " to float");
+            if (!v.type.isFloat())
+                throw CompileError(e.pos, "cannot cast a " + typeName(v.type) + " to float");
             return v;
         }
         Value out = convert(v, Type{want.base}, e.pos, "cast");
         if (!e.hasSpace) return out;
-        Value r = makeTemp(want.base, out.varying || want.base != Base::Color);
+        Value r = makeTemp(want.base, out.varying);
         if (want.base == Base::Color) {
             if (!isColorSpace(e.text))
                 throw CompileError(e.pos, "unknown colour space \"" + e.text + "\"");
-            r = makeTemp(Base::Color, out.varying);
             emit(castColor, r.reg, {out.reg}, e.pos, true, 0, e.text);
             return r;
         }
         prog_->usesSpaces = true;
         if (want.base == Base::Matrix) {
-            r = makeTemp(Base::Matrix, out.varying);
             emit(castMatrix, r.reg, {out.reg}, e.pos, false, 0, e.text);
             return r;
         }
         int kind = want.base == Base::Point ? 0 : want.base == Base::Vector ? 1 : 2;
-        r = makeTemp(want.base, out.varying);
         emit(castPoint, r.reg, {out.reg}, e.pos, false, kind, e.text);
         return r;
     }
@@ -693,8 +709,9 @@ class Compiler {
 
     Value callUser(const FunctionDef &f, const Expr &e) {
         if (std::find(inlining_.begin(), inlining_.end(), &f) != inlining_.end())
-            throw CompileError(e.pos, "recursion: '" + f.name + "' calls itself (RSL has no "
-                                      "recursion)");
+            throw CompileError(e.pos, "recursion: '" + f.name +
+                                          "' calls itself (RSL has no "
+                                          "recursion)");
         if (f.returnType.base != Base::Void && !returnsSomewhere(*f.body))
             throw CompileError(f.pos, "missing return in '" + f.name + "', which returns " +
                                           typeName(f.returnType));
@@ -709,8 +726,7 @@ class Compiler {
                     throw CompileError(a.pos, "argument " + std::to_string(k + 1) + " of '" +
                                                   f.name + "' is an output: it must be a variable");
                 Symbol &s = resolve(a.text, a.pos);
-                if (!s.type.sameShape(p.type) &&
-                    !(s.type.isTriple() && p.type.isTriple()) &&
+                if (!s.type.sameShape(p.type) && !(s.type.isTriple() && p.type.isTriple()) &&
                     !(p.type.arraySize < 0 && s.type.base == p.type.base))
                     throw CompileError(a.pos, "argument " + std::to_string(k + 1) + " of '" +
                                                   f.name + "': a " + typeName(s.type) +
@@ -722,8 +738,9 @@ class Compiler {
                 Value v = exprAs(a, p.type);
                 Type want = p.type;
                 if (want.arraySize < 0) want.arraySize = v.type.arraySize;
-                args.push_back(convert(v, want, a.pos, ("argument " + std::to_string(k + 1) +
-                                                        " of '" + f.name + "'").c_str()));
+                args.push_back(convert(
+                    v, want, a.pos,
+                    ("argument " + std::to_string(k + 1) + " of '" + f.name + "'").c_str()));
             }
         }
         inlining_.push_back(&f);
@@ -747,8 +764,8 @@ class Compiler {
                 scopes_.back().vars[p.name] = s;
                 continue;
             }
-            bool varying = args[k].varying || p.type.storage == Storage::Varying ||
-                           inf_.varying.count(&p);
+            bool varying =
+                args[k].varying || p.type.storage == Storage::Varying || inf_.varying.count(&p);
             int reg = newReg(pt, varying, p.name);
             Symbol s{reg, regType(reg), &p, p.type.storage == Storage::Uniform, false, p.name};
             scopes_.back().vars[p.name] = s;
@@ -785,35 +802,52 @@ class Compiler {
 
     // How well an argument of type t fits signature code c: 0 exact, 1 by conversion, -1 not.
     static int fit(char c, const Type &t) {
+        if (c == 'A')
+            return t.isArray() && (t.base == Base::Float || t.element().isTriple()) ? 0 : -1;
         if (t.isArray()) return -1;
         switch (c) {
-            case 'f': return t.isFloat() ? 0 : -1;
-            case 's': return t.isString() ? 0 : -1;
-            case 'm': return t.isMatrix() ? 0 : t.isFloat() ? 2 : -1;
-            case 'c': return t.base == Base::Color ? 0 : t.isFloat() ? 2 : -1;
+            case 'f':
+                return t.isFloat() ? 0 : -1;
+            case 's':
+                return t.isString() ? 0 : -1;
+            case 'm':
+                return t.isMatrix() ? 0 : t.isFloat() ? 2 : -1;
+            case 'c':
+                return t.base == Base::Color ? 0 : t.isFloat() ? 2 : -1;
             case 'p':
             case 'v':
             case 'n': {
                 Base want = c == 'p' ? Base::Point : c == 'v' ? Base::Vector : Base::Normal;
                 return t.base == want ? 0 : t.isPointLike() ? 1 : t.isFloat() ? 2 : -1;
             }
-            case 't': return t.isPointLike() ? 0 : -1;
-            case 'T': return t.isTriple() ? 0 : -1;
-            case 'g': return t.isFloat() || t.isTriple() ? 0 : -1;
-            case 'a': return 0;
+            case 't':
+                return t.isPointLike() ? 0 : -1;
+            case 'T':
+                return t.isTriple() ? 0 : -1;
+            case 'g':
+                return t.isFloat() || t.isTriple() ? 0 : -1;
+            case 'a':
+                return 0;
         }
         return -1;
     }
 
     static Type codeType(char c) {
         switch (c) {
-            case 'f': return {Base::Float};
-            case 's': return {Base::String};
-            case 'm': return {Base::Matrix};
-            case 'c': return {Base::Color};
-            case 'p': return {Base::Point};
-            case 'v': return {Base::Vector};
-            case 'n': return {Base::Normal};
+            case 'f':
+                return {Base::Float};
+            case 's':
+                return {Base::String};
+            case 'm':
+                return {Base::Matrix};
+            case 'c':
+                return {Base::Color};
+            case 'p':
+                return {Base::Point};
+            case 'v':
+                return {Base::Vector};
+            case 'n':
+                return {Base::Normal};
         }
         return Type::voidType();
     }
@@ -896,7 +930,9 @@ class Compiler {
         Base generic = Base::Float;
         for (size_t k = 0; k < fixed && k < args.size(); ++k) {
             char c = sig.code[k];
-            if ((c == 'g' || c == 't' || c == 'T') && args[k].type.isTriple()) generic = args[k].type.base;
+            if ((c == 'g' || c == 't' || c == 'T') && args[k].type.isTriple())
+                generic = args[k].type.base;
+            if (c == 'A' && args[k].type.element().isTriple()) generic = args[k].type.base;
         }
         char rc = b.ret[0];
         Type rt = (rc == 'g' || rc == 't' || rc == 'T') ? Type{generic} : codeType(rc);
@@ -928,7 +964,8 @@ class Compiler {
             if (k < fixed) {
                 char c = sig.code[k];
                 Type want = (c == 'g' || c == 't' || c == 'T') ? Type{generic} : codeType(c);
-                if (c != 'a' && want.base != Base::Void) v = convert(v, want, e.kids[k]->pos, what.c_str());
+                if (c != 'a' && want.base != Base::Void)
+                    v = convert(v, want, e.kids[k]->pos, what.c_str());
             }
             regs.push_back(v.reg);
         }
@@ -938,8 +975,9 @@ class Compiler {
         }
         if ((b.flags & ColorSpaceName) && !args.empty() && isConstant(args[0].reg) &&
             args[0].type.isString() && !isColorSpace(prog_->regs[size_t(args[0].reg)].strings[0]))
-            throw CompileError(e.kids[0]->pos, "unknown colour space \"" +
-                                                   prog_->regs[size_t(args[0].reg)].strings[0] + "\"");
+            throw CompileError(
+                e.kids[0]->pos,
+                "unknown colour space \"" + prog_->regs[size_t(args[0].reg)].strings[0] + "\"");
         if (b.flags & NeedsDerivs) prog_->usesDerivatives = true;
         if (b.flags & NeedsLights) prog_->usesLights = true;
         if (b.flags & ReadsTextures) prog_->readsTextures = true;
@@ -975,23 +1013,37 @@ class Compiler {
     // ---- statements ----
     void statement(const Stmt &s) {
         switch (s.kind) {
-            case StmtKind::Expr: expr(*s.expr); return;
-            case StmtKind::Decl: declaration(s); return;
+            case StmtKind::Expr:
+                expr(*s.expr);
+                return;
+            case StmtKind::Decl:
+                declaration(s);
+                return;
             case StmtKind::Block: {
                 scopes_.emplace_back();
                 for (const StmtPtr &b : s.body) statement(*b);
                 scopes_.pop_back();
                 return;
             }
-            case StmtKind::If: ifStatement(s); return;
+            case StmtKind::If:
+                ifStatement(s);
+                return;
             case StmtKind::While:
-            case StmtKind::For: loop(s); return;
+            case StmtKind::For:
+                loop(s);
+                return;
             case StmtKind::Break:
-            case StmtKind::Continue: leave(s); return;
-            case StmtKind::Return: returnStatement(s); return;
+            case StmtKind::Continue:
+                leave(s);
+                return;
+            case StmtKind::Return:
+                returnStatement(s);
+                return;
             case StmtKind::Illuminance:
             case StmtKind::Illuminate:
-            case StmtKind::Solar: lighting(s); return;
+            case StmtKind::Solar:
+                lighting(s);
+                return;
             case StmtKind::Function:
                 scopes_.back().functions.emplace(s.function->name, s.function.get());
                 return;
@@ -1027,8 +1079,8 @@ class Compiler {
     Value condition(const Expr &e) {
         Value c = expr(e);
         if (!c.type.isFloat())
-            throw CompileError(e.pos, "a condition must be a float or a comparison, not a " +
-                                          typeName(c.type));
+            throw CompileError(
+                e.pos, "a condition must be a float or a comparison, not a " + typeName(c.type));
         return c;
     }
 
@@ -1041,8 +1093,10 @@ class Compiler {
         node.pos = s.pos;
         if (isConstant(c.reg)) {  // a constant condition keeps only its branch
             bool on = prog_->regs[size_t(c.reg)].init[0] != 0;
-            if (on) statementScoped(*s.body[0]);
-            else if (s.body.size() > 1) statementScoped(*s.body[1]);
+            if (on)
+                statementScoped(*s.body[0]);
+            else if (s.body.size() > 1)
+                statementScoped(*s.body[1]);
             return;
         }
         std::vector<Node> *outer = cur_;
@@ -1153,23 +1207,28 @@ class Compiler {
         size_t first = 0;
         if (node.kind == NodeKind::Illuminance) {
             if (shader_.kind == ShaderKind::Light)
-                throw CompileError(s.pos, "illuminance belongs in surface, volume and "
-                                          "displacement shaders");
+                throw CompileError(s.pos,
+                                   "illuminance belongs in surface, volume and "
+                                   "displacement shaders");
             if (!args.empty() && args[0].type.isString()) node.args[0] = args[0].reg, first = 1;
             size_t n = args.size() - first;
             if (n != 1 && n != 3)
-                throw CompileError(s.pos, "illuminance takes ([category,] position [, axis, "
-                                          "angle])");
+                throw CompileError(s.pos,
+                                   "illuminance takes ([category,] position [, axis, "
+                                   "angle])");
             node.args[1] = convert(args[first], Type{Base::Point}, s.pos, "illuminance").reg;
             if (n == 3) {
-                node.args[2] = convert(args[first + 1], Type{Base::Vector}, s.pos, "illuminance").reg;
-                node.args[3] = convert(args[first + 2], Type{Base::Float}, s.pos, "illuminance").reg;
+                node.args[2] =
+                    convert(args[first + 1], Type{Base::Vector}, s.pos, "illuminance").reg;
+                node.args[3] =
+                    convert(args[first + 2], Type{Base::Float}, s.pos, "illuminance").reg;
             }
             prog_->usesLights = true;
         } else {
             if (shader_.kind != ShaderKind::Light)
-                throw CompileError(s.pos, std::string(node.kind == NodeKind::Solar ? "solar" : "illuminate") +
-                                              " belongs in light shaders");
+                throw CompileError(
+                    s.pos, std::string(node.kind == NodeKind::Solar ? "solar" : "illuminate") +
+                               " belongs in light shaders");
             prog_->hasIlluminate = true;
             size_t n = args.size();
             if (node.kind == NodeKind::Illuminate) {
@@ -1182,7 +1241,8 @@ class Compiler {
             }
             if (n - first == 2) {
                 node.args[2] = convert(args[first], Type{Base::Vector}, s.pos, "light axis").reg;
-                node.args[3] = convert(args[first + 1], Type{Base::Float}, s.pos, "light angle").reg;
+                node.args[3] =
+                    convert(args[first + 1], Type{Base::Float}, s.pos, "light angle").reg;
             }
         }
         // L and Cl exist for the body, and the interpreter knows where (and Ps, where L starts).
@@ -1209,7 +1269,7 @@ class Compiler {
             if (n.kind == NodeKind::Op) {
                 bool impure = !n.op.builtin ? false : !(n.op.builtin->flags & Pure);
                 if (n.op.kernel == ops::indexSet || n.op.kernel == ops::componentSet ||
-                    n.op.kernel == stringIndexSet)
+                    n.op.kernel == ops::stringIndexSet)
                     impure = impure || (n.op.dst >= 0 && live[size_t(n.op.dst)]);
                 if (impure || (n.op.dst >= 0 && live[size_t(n.op.dst)]) || n.op.dst < 0) {
                     for (int a : n.op.args) use(a);
@@ -1257,6 +1317,31 @@ class Compiler {
 };
 
 }  // namespace
+
+std::string defaultText(const Program &program, const Parameter &param) {
+    const Register *value = &program.regs[size_t(param.reg)];  // no default: its zero value
+    if (!param.init.empty()) {
+        // A constant default compiles to one copy from a constant register.
+        const Node &n = param.init[0];
+        bool copy = param.init.size() == 1 && n.kind == NodeKind::Op && !n.op.args.empty() &&
+                    (n.op.kernel == ops::copy || n.op.kernel == ops::copyString);
+        if (!copy || !program.regs[size_t(n.op.args[0])].constant) return "(computed)";
+        value = &program.regs[size_t(n.op.args[0])];
+    }
+    if (param.type.base == Base::String)
+        return "\"" + (value->strings.empty() ? std::string() : value->strings[0]) + "\"";
+    const int count = param.type.slots();
+    std::string s = count > 1 ? "[" : "";
+    for (int k = 0; k < count; ++k) {
+        // A float widened to a colour or point repeats; no value at all is zero.
+        float f = value->init.empty() ? 0.0f : value->init[value->init.size() == 1 ? 0 : size_t(k)];
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", f);
+        if (k) s += ' ';
+        s += buf;
+    }
+    return count > 1 ? s + "]" : s;
+}
 
 std::vector<const FunctionDef *> shadersIn(const TranslationUnit &unit) {
     std::vector<const FunctionDef *> out;

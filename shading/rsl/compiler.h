@@ -23,4 +23,8 @@ std::shared_ptr<const Program> compile(const TranslationUnit &unit, const std::s
 // The shaders a unit defines, in order (functions are not listed).
 std::vector<const FunctionDef *> shadersIn(const TranslationUnit &unit);
 
+// A parameter's default as sloinfo prints it ("1", "[1 1 1]", "\"name\""), or "(computed)"
+// when it is no constant (a point "shader" default is computed where the shader runs).
+std::string defaultText(const Program &program, const Parameter &param);
+
 }  // namespace penumbra::rsl

@@ -4,10 +4,10 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "renderer/util/diagnostics.h"
 #include "renderer/util/math.h"
 #include "shading/rsl/program.h"
 
@@ -17,13 +17,6 @@ struct ShadingContext;
 }  // namespace penumbra
 
 namespace penumbra::rsl {
-
-// A run-time error that ends the frame (a loop past its limit), at a shader line.
-class ShaderRuntimeError : public std::runtime_error {
-  public:
-    ShaderRuntimeError(const SourcePos &pos, const std::string &message)
-        : std::runtime_error(pos.file + ":" + std::to_string(pos.line) + ": error: " + message) {}
-};
 
 // The points a node runs on. `all`: every point of the batch (no mask work at all).
 struct Mask {
@@ -47,13 +40,12 @@ struct Mask {
     }
 };
 
-// A light sample as illuminance sees it: from the point toward the light, and its colour.
 struct LightCache;
 
 // An operand: component c of point i (uniform values repeat over points, floats over components).
 struct Arg {
-    float *p;
-    int cs, is;
+    float *p = nullptr;
+    int cs = 0, is = 0;
     float operator()(int c, int i) const { return p[c * cs + i * is]; }
     float &at(int c, int i) const { return p[c * cs + i * is]; }
 };
@@ -64,7 +56,7 @@ struct Exec {
     Mask mask;
     std::vector<Mask> broken, continued;  // per loop level
     std::vector<float> arena;
-    std::vector<size_t> offset;           // per register, into arena
+    std::vector<size_t> offset;                     // per register, into arena
     std::vector<std::vector<std::string>> strings;  // per register (uniform)
     // The renderer, for the library functions (null in compile-time folding).
     const ShadingBatch *batch = nullptr;
@@ -72,6 +64,8 @@ struct Exec {
     LightCache *lights = nullptr;
     // Derivatives: the batch is a grid of (gridNu + 1) x (gridNv + 1) points, row by row.
     int gridNu = 0, gridNv = 0;
+    // Object and shader space of this run (a light's own for a light; null: world space).
+    const Mat4 *worldFromObject = nullptr, *worldFromShader = nullptr;
     long long loopLimit = 10000000;
     // Illuminance / illuminate state: the registers of L and Cl (-1 when not in the program).
     int regL = -1, regCl = -1;

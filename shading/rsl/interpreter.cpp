@@ -20,7 +20,8 @@ void dropKilled(Exec &x, Mask &m, int depth) {
     for (int l = 0; l < depth; ++l) {
         const Mask &b = x.broken[size_t(l)], &c = x.continued[size_t(l)];
         if (b.count == 0 && c.count == 0) continue;
-        for (int i = 0; i < x.n; ++i) m.on[size_t(i)] &= uint8_t(!(b.on[size_t(i)] | c.on[size_t(i)]));
+        for (int i = 0; i < x.n; ++i)
+            m.on[size_t(i)] &= uint8_t(!(b.on[size_t(i)] | c.on[size_t(i)]));
     }
     m.recount();
 }
@@ -36,7 +37,8 @@ Mask split(Exec &x, const Mask &m, int cond, bool want) {
     Mask out;
     out.on.resize(size_t(x.n));
     const float *c = x.ptr(cond);
-    for (int i = 0; i < x.n; ++i) out.on[size_t(i)] = uint8_t(m.on[size_t(i)] && ((c[i] != 0) == want));
+    for (int i = 0; i < x.n; ++i)
+        out.on[size_t(i)] = uint8_t(m.on[size_t(i)] && ((c[i] != 0) == want));
     out.recount();
     return out;
 }
@@ -75,8 +77,9 @@ void runLoop(Exec &x, const Node &node) {
     long long iterations = 0;
     for (;;) {
         if (++iterations > x.loopLimit)
-            throw ShaderRuntimeError(node.pos, "a loop ran past Option \"limits\" \"shaderloop\" (" +
-                                                   std::to_string(x.loopLimit) + " iterations)");
+            // (A run-time error at the shader's line ends the frame, as a RIB error does.)
+            throw RibError(SourceLocation{node.pos.file, node.pos.line},
+                           "a loop ran past " + std::to_string(x.loopLimit) + " iterations");
         runBlock(x, node.a);  // the condition
         if (!x.varying(node.cond)) {
             if (x.ptr(node.cond)[0] == 0) break;
@@ -86,7 +89,8 @@ void runLoop(Exec &x, const Node &node) {
         }
         Mask iteration = x.mask;
         runBlock(x, node.b);
-        // Lanes that continued rejoin for the step; lanes that broke (here or further out) stay out.
+        // Lanes that continued rejoin for the step; lanes that broke (here or further out) stay
+        // out.
         x.mask = std::move(iteration);
         x.continued[size_t(level)].clear(x.n);
         dropKilled(x, x.mask, level + 1);
@@ -118,12 +122,24 @@ void runBlock(Exec &x, const std::vector<Node> &nodes) {
     for (const Node &node : nodes) {
         if (x.mask.count == 0) return;
         switch (node.kind) {
-            case NodeKind::Op: node.op.kernel(x, node.op); break;
-            case NodeKind::If: runIf(x, node); break;
-            case NodeKind::Loop: runLoop(x, node); break;
-            case NodeKind::Scope: runScope(x, node); break;
-            case NodeKind::Break: leave(x, x.broken, node.target); break;
-            case NodeKind::Continue: leave(x, x.continued, node.target); break;
+            case NodeKind::Op:
+                node.op.kernel(x, node.op);
+                break;
+            case NodeKind::If:
+                runIf(x, node);
+                break;
+            case NodeKind::Loop:
+                runLoop(x, node);
+                break;
+            case NodeKind::Scope:
+                runScope(x, node);
+                break;
+            case NodeKind::Break:
+                leave(x, x.broken, node.target);
+                break;
+            case NodeKind::Continue:
+                leave(x, x.continued, node.target);
+                break;
             case NodeKind::Illuminance:
             case NodeKind::Illuminate:
             case NodeKind::Solar: {

@@ -6,18 +6,6 @@
 
 namespace penumbra::rsl {
 
-const char *shaderKindName(ShaderKind k) {
-    switch (k) {
-        case ShaderKind::Surface: return "surface";
-        case ShaderKind::Light: return "light";
-        case ShaderKind::Displacement: return "displacement";
-        case ShaderKind::Volume: return "volume";
-        case ShaderKind::Imager: return "imager";
-        case ShaderKind::Function: return "function";
-    }
-    return "?";
-}
-
 CompileError::CompileError(const SourcePos &pos, const std::string &message)
     : std::runtime_error(pos.file + ":" + std::to_string(pos.line) + ":" +
                          std::to_string(pos.column) + ": error: " + message),
@@ -39,7 +27,7 @@ std::string CompileError::withSource() const {
 
 namespace {
 
-// The three-character and two-character operators, longest first.
+// The two-character operators (one-character ones are any of the punctuation below).
 const char *const kPunct[] = {"+=", "-=", "*=", "/=", "==", "!=", "<=", ">=", "&&", "||"};
 
 // A preprocessor line marker: "# 12 \"file\"" or "#line 12 \"file\""; false for other lines.
@@ -85,7 +73,7 @@ std::vector<Token> tokenize(const std::string &s, const std::string &fileName) {
             if (lineMarker(s, i, end, &markLine, &markFile)) {
                 file = markFile;
                 line = markLine - 1;  // the newline ending the marker counts it
-            }  // other directives (#pragma) are skipped
+            }                         // other directives (#pragma) are skipped
             i = end;
             continue;
         }
@@ -142,8 +130,8 @@ std::vector<Token> tokenize(const std::string &s, const std::string &fileName) {
             t.text = std::string(1, c);
             for (const char *p : kPunct)
                 if (s.compare(i, 2, p) == 0) t.text = p;
-            if (t.text.size() == 1 && std::string("+-*/^.=<>!?:;,(){}[]&|").find(c) ==
-                                          std::string::npos)
+            if (t.text.size() == 1 &&
+                std::string("+-*/^.=<>!?:;,(){}[]&|").find(c) == std::string::npos)
                 throw CompileError(t.pos, std::string("unexpected character '") + c + "'");
             i += t.text.size();
         }

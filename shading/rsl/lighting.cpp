@@ -23,24 +23,24 @@ void ensureLights(Exec &x) {
     c.L.assign(n * size_t(total), Vec3(0.0f));
     c.Cl.assign(c.L.size(), Color(0.0f));
     c.lightOf.clear();
-    std::vector<Vec3> L;
-    std::vector<Color> Cl;
     size_t at = 0;
     const auto &lights = x.ctx->lights.lights;
     for (size_t l = 0; l < lights.size(); ++l) {
         const LightShader *light = lights[l];
         const int samples = std::max(1, light->sampleCount(b));
         if (light->isAmbient()) {
-            L.assign(n * size_t(samples), Vec3(0.0f));
-            Cl.assign(L.size(), Color(0.0f));
-            light->illuminate(b, *x.ctx, L.data(), Cl.data());
-            for (size_t k = 0; k < Cl.size(); ++k) c.ambient[k % n] += Cl[k];
+            c.ambientL.assign(n * size_t(samples), Vec3(0.0f));
+            c.ambientCl.assign(c.ambientL.size(), Color(0.0f));
+            light->illuminate(b, *x.ctx, c.ambientL.data(), c.ambientCl.data());
+            for (size_t k = 0; k < c.ambientCl.size(); ++k) c.ambient[k % n] += c.ambientCl[k];
             continue;
         }
         light->illuminate(b, *x.ctx, c.L.data() + at, c.Cl.data() + at);
         for (int k = 0; k < samples; ++k) c.lightOf.push_back(int(l));
         at += n * size_t(samples);
     }
+    c.Ln.resize(c.L.size());
+    for (size_t k = 0; k < c.L.size(); ++k) c.Ln[k] = safeNormalize(c.L[k]);
 }
 
 bool categoryMatches(const std::string &filter, const std::string &category) {
@@ -88,9 +88,13 @@ void illuminance(Exec &x, const Node &node,
     const std::string filter = node.args[0] >= 0 ? x.str(node.args[0]) : std::string();
     Arg L = x.arg(x.regL), Cl = x.arg(x.regCl);
     const size_t n = size_t(x.n);
+    // Whether each light passes the filter, decided once (an area light has many samples).
+    std::vector<char> passes(x.ctx->lights.lights.size(), 1);
+    if (!filter.empty())
+        for (size_t l = 0; l < passes.size(); ++l)
+            passes[l] = categoryMatches(filter, x.ctx->lights.lights[l]->category());
     for (int k = 0; k < c.samples; ++k) {
-        const LightShader *light = x.ctx->lights.lights[size_t(c.lightOf[size_t(k)])];
-        if (!categoryMatches(filter, light->category())) continue;
+        if (!passes[size_t(c.lightOf[size_t(k)])]) continue;
         x.mask = entry;
         forLanes(x, true, [&](int i) {
             setTriple(L, i, c.L[size_t(k) * n + size_t(i)]);

@@ -16,8 +16,10 @@ namespace penumbra::rsl {
 struct LightCache {
     bool ready = false;
     std::vector<Color> ambient;
-    std::vector<Vec3> L;
+    std::vector<Vec3> L, Ln;  // and normalised, as every lighting function wants it
     std::vector<Color> Cl;
+    std::vector<Vec3> ambientL;  // an ambient light's samples, summed into `ambient`
+    std::vector<Color> ambientCl;
     std::vector<int> lightOf;  // per sample: the light's index in the context's list
     int samples = 0;
 };

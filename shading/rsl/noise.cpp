@@ -10,7 +10,8 @@ namespace {
 
 inline uint32_t hashCell(const int *cell, int dims, uint32_t seed) {
     uint64_t h = mixBits(uint64_t(seed) * 0x9e3779b97f4a7c15ULL + uint64_t(dims));
-    for (int d = 0; d < dims; ++d) h = mixBits(h ^ (uint64_t(uint32_t(cell[d])) + 0x632be59bd9b4e019ULL));
+    for (int d = 0; d < dims; ++d)
+        h = mixBits(h ^ (uint64_t(uint32_t(cell[d])) + 0x632be59bd9b4e019ULL));
     return uint32_t(h >> 32);
 }
 

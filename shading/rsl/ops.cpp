@@ -14,7 +14,8 @@ inline void binary(Exec &x, const Instr &in, F f) {
     const bool v = x.varying(in.dst);
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), b = x.arg(in.args[1]);
     if (slots == 1) d.cs = a.cs = b.cs = 0;
-    for (int c = 0; c < slots; ++c) forLanes(x, v, [&](int i) { d.at(c, i) = f(a(c, i), b(c, i)); });
+    for (int c = 0; c < slots; ++c)
+        forLanes(x, v, [&](int i) { d.at(c, i) = f(a(c, i), b(c, i)); });
 }
 
 template <typename F>
@@ -62,14 +63,22 @@ void copyString(Exec &x, const Instr &in) {
     x.strings[size_t(in.dst)] = x.strings[size_t(in.args[0])];
 }
 
-void add(Exec &x, const Instr &in) { binary(x, in, [](float a, float b) { return a + b; }); }
-void sub(Exec &x, const Instr &in) { binary(x, in, [](float a, float b) { return a - b; }); }
-void mul(Exec &x, const Instr &in) { binary(x, in, [](float a, float b) { return a * b; }); }
+void add(Exec &x, const Instr &in) {
+    binary(x, in, [](float a, float b) { return a + b; });
+}
+void sub(Exec &x, const Instr &in) {
+    binary(x, in, [](float a, float b) { return a - b; });
+}
+void mul(Exec &x, const Instr &in) {
+    binary(x, in, [](float a, float b) { return a * b; });
+}
 // Division by zero gives 0, as the shading language's implementations do, not Inf.
 void div(Exec &x, const Instr &in) {
     binary(x, in, [](float a, float b) { return b != 0 ? a / b : 0.0f; });
 }
-void neg(Exec &x, const Instr &in) { unary(x, in, [](float a) { return -a; }); }
+void neg(Exec &x, const Instr &in) {
+    unary(x, in, [](float a) { return -a; });
+}
 void logicalNot(Exec &x, const Instr &in) {
     unary(x, in, [](float a) { return float(a == 0); });
 }
@@ -79,7 +88,9 @@ void logicalAnd(Exec &x, const Instr &in) {
 void logicalOr(Exec &x, const Instr &in) {
     binary(x, in, [](float a, float b) { return float(a != 0 || b != 0); });
 }
-void less(Exec &x, const Instr &in) { binary(x, in, [](float a, float b) { return float(a < b); }); }
+void less(Exec &x, const Instr &in) {
+    binary(x, in, [](float a, float b) { return float(a < b); });
+}
 void greater(Exec &x, const Instr &in) {
     binary(x, in, [](float a, float b) { return float(a > b); });
 }
@@ -90,10 +101,12 @@ void greaterEqual(Exec &x, const Instr &in) {
     binary(x, in, [](float a, float b) { return float(a >= b); });
 }
 void equal(Exec &x, const Instr &in) {
-    compareAll(x, in, [](float a, float b) { return a == b; }, true);
+    compareAll(
+        x, in, [](float a, float b) { return a == b; }, true);
 }
 void notEqual(Exec &x, const Instr &in) {
-    compareAll(x, in, [](float a, float b) { return a == b; }, false);
+    compareAll(
+        x, in, [](float a, float b) { return a == b; }, false);
 }
 void stringEqual(Exec &x, const Instr &in) {
     x.ptr(in.dst)[0] = float(x.str(in.args[0]) == x.str(in.args[1]));
@@ -166,9 +179,8 @@ void indexSet(Exec &x, const Instr &in) {
 void componentGet(Exec &x, const Instr &in) {
     const int comps = x.comps(in.args[0]);
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), ix = x.arg(in.args[1]);
-    forLanes(x, x.varying(in.dst), [&](int i) {
-        d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, comps - 1), i);
-    });
+    forLanes(x, x.varying(in.dst),
+             [&](int i) { d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, comps - 1), i); });
 }
 
 void componentSet(Exec &x, const Instr &in) {
@@ -181,6 +193,11 @@ void componentSet(Exec &x, const Instr &in) {
 void stringIndexGet(Exec &x, const Instr &in) {
     int e = std::clamp(int(x.ptr(in.args[1])[0]), 0, in.imm - 1);
     x.strRef(in.dst) = x.str(in.args[0], e);
+}
+
+void stringIndexSet(Exec &x, const Instr &in) {
+    int e = std::clamp(int(x.ptr(in.args[0])[0]), 0, in.imm - 1);
+    x.strRef(in.dst, e) = x.str(in.args[1]);
 }
 
 }  // namespace penumbra::rsl::ops

@@ -1,5 +1,6 @@
 #include "shading/rsl/parser.h"
 
+#include <algorithm>
 #include <map>
 
 #include "shading/rsl/lexer.h"
@@ -8,19 +9,28 @@ namespace penumbra::rsl {
 
 namespace {
 
-const std::map<std::string, Base> kTypeNames = {
-    {"float", Base::Float},   {"color", Base::Color},   {"point", Base::Point},
-    {"vector", Base::Vector}, {"normal", Base::Normal}, {"matrix", Base::Matrix},
-    {"string", Base::String}, {"void", Base::Void}};
+const std::map<std::string, Base> kTypeNames = {{"float", Base::Float},   {"color", Base::Color},
+                                                {"point", Base::Point},   {"vector", Base::Vector},
+                                                {"normal", Base::Normal}, {"matrix", Base::Matrix},
+                                                {"string", Base::String}, {"void", Base::Void}};
 
 const std::map<std::string, ShaderKind> kShaderKinds = {
-    {"surface", ShaderKind::Surface},         {"light", ShaderKind::Light},
-    {"displacement", ShaderKind::Displacement}, {"volume", ShaderKind::Volume},
-    {"imager", ShaderKind::Imager},           {"transformation", ShaderKind::Displacement}};
+    {"surface", ShaderKind::Surface},
+    {"light", ShaderKind::Light},
+    {"displacement", ShaderKind::Displacement},
+    {"volume", ShaderKind::Volume},
+    {"imager", ShaderKind::Imager},
+    {"transformation", ShaderKind::Displacement}};
 
 // RSL 2.0 words this implementation leaves out: a clear error rather than a puzzling one.
-const char *const kRsl2Words[] = {"class", "public", "private", "shader", "method", "resize",
-                                  "push", "pop", "gather", "struct"};
+const char *const kRsl2Words[] = {"class",  "public", "private", "shader", "method",
+                                  "resize", "push",   "pop",     "gather", "struct"};
+
+// Hostile sources end in an error, not a stack overflow: nesting (parentheses, blocks, unary
+// operators, ?:) and the depth of an expression tree (a sum of many terms) are bounded.
+constexpr int kMaxNesting = 256;
+constexpr int kMaxDepth = 512;
+constexpr int kMaxArray = 4096;  // elements: a register holds that many for every point
 
 class Parser {
   public:
@@ -35,6 +45,24 @@ class Parser {
   private:
     std::vector<Token> t_;
     size_t at_ = 0;
+    int nesting_ = 0;
+
+    struct Nested {
+        Parser &p;
+        explicit Nested(Parser &parser) : p(parser) {
+            if (++p.nesting_ > kMaxNesting)
+                throw CompileError(p.peek().pos,
+                                   "nested more than " + std::to_string(kMaxNesting) + " deep");
+        }
+        ~Nested() { --p.nesting_; }
+    };
+    // A node whose kids are built: its depth, bounded.
+    void sized(Expr &e) const {
+        for (const ExprPtr &k : e.kids) e.depth = std::max(e.depth, k->depth + 1);
+        if (e.depth > kMaxDepth)
+            throw CompileError(
+                e.pos, "an expression more than " + std::to_string(kMaxDepth) + " operators deep");
+    }
 
     const Token &peek(int k = 0) const { return t_[std::min(at_ + k, t_.size() - 1)]; }
     const Token &next() { return t_[at_ < t_.size() - 1 ? at_++ : at_]; }
@@ -85,11 +113,16 @@ class Parser {
         v.pos = peek().pos;
         for (bool more = true; more;) {
             more = true;
-            if (isWord("output")) next(), v.output = true;
-            else if (isWord("extern")) next(), v.isExtern = true;
-            else if (isWord("uniform")) next(), v.type.storage = Storage::Uniform;
-            else if (isWord("varying")) next(), v.type.storage = Storage::Varying;
-            else more = false;
+            if (isWord("output"))
+                next(), v.output = true;
+            else if (isWord("extern"))
+                next(), v.isExtern = true;
+            else if (isWord("uniform"))
+                next(), v.type.storage = Storage::Uniform;
+            else if (isWord("varying"))
+                next(), v.type.storage = Storage::Varying;
+            else
+                more = false;
         }
         if (!isTypeWord()) fail("a type");
         v.type.base = kTypeNames.at(next().text);
@@ -106,6 +139,9 @@ class Parser {
             } else {
                 if (peek().kind != Tok::Number || peek().number < 1)
                     fail("an array length (a positive number)");
+                if (peek().number > kMaxArray)
+                    throw CompileError(peek().pos, "an array longer than " +
+                                                       std::to_string(kMaxArray) + " elements");
                 v.type.arraySize = int(next().number);
                 expect("]");
             }
@@ -147,8 +183,7 @@ class Parser {
             f->kind = kShaderKinds.at(next().text);
         } else if (isTypeWord() && peek(1).kind == Tok::Ident) {
             f->returnType.base = kTypeNames.at(next().text);
-        } else if (peek().kind == Tok::Ident && peek(1).kind == Tok::Punct &&
-                   peek(1).text == "(") {
+        } else if (peek().kind == Tok::Ident && peek(1).kind == Tok::Punct && peek(1).text == "(") {
             f->returnType = Type::voidType();  // an old-style function without a type
         } else {
             fail("a shader or function definition");
@@ -206,6 +241,7 @@ class Parser {
     }
 
     StmtPtr statement() {
+        Nested nested(*this);
         rejectRsl2();
         const Token &tok = peek();
         if (isPunct("{")) return block();
@@ -304,24 +340,27 @@ class Parser {
     ExprPtr expression() { return assignment(); }
 
     ExprPtr assignment() {
+        Nested nested(*this);
         ExprPtr lhs = ternary();
         static const char *ops[] = {"=", "+=", "-=", "*=", "/="};
         for (const char *op : ops)
             if (isPunct(op)) {
                 if (lhs->kind != ExprKind::Name && lhs->kind != ExprKind::Index)
-                    throw CompileError(peek().pos, "the left side of '" + std::string(op) +
-                                                       "' is not a variable");
+                    throw CompileError(
+                        peek().pos, "the left side of '" + std::string(op) + "' is not a variable");
                 ExprPtr e = makeExpr(ExprKind::Assign, peek().pos);
                 next();
                 e->op = op;
                 e->kids.push_back(std::move(lhs));
                 e->kids.push_back(assignment());
+                sized(*e);
                 return e;
             }
         return lhs;
     }
 
     ExprPtr ternary() {
+        Nested nested(*this);
         ExprPtr c = binary(0);
         if (!isPunct("?")) return c;
         ExprPtr e = makeExpr(ExprKind::Ternary, peek().pos);
@@ -330,14 +369,15 @@ class Parser {
         e->kids.push_back(assignment());
         expect(":");
         e->kids.push_back(ternary());
+        sized(*e);
         return e;
     }
 
     // Binary operators by precedence, lowest first.
     ExprPtr binary(int level) {
         static const std::vector<std::vector<const char *>> levels = {
-            {"||"}, {"&&"}, {"==", "!="}, {"<", ">", "<=", ">="}, {"+", "-"}, {"^"}, {"*", "/"},
-            {"."}};
+            {"||"},     {"&&"}, {"==", "!="}, {"<", ">", "<=", ">="},
+            {"+", "-"}, {"^"},  {"*", "/"},   {"."}};
         if (level == int(levels.size())) return unary();
         ExprPtr lhs = binary(level + 1);
         for (;;) {
@@ -350,16 +390,19 @@ class Parser {
             e->op = match;
             e->kids.push_back(std::move(lhs));
             e->kids.push_back(binary(level + 1));
+            sized(*e);
             lhs = std::move(e);
         }
     }
 
     ExprPtr unary() {
+        Nested nested(*this);
         if (isPunct("-") || isPunct("!") || isPunct("+")) {
             ExprPtr e = makeExpr(ExprKind::Unary, peek().pos);
             e->op = next().text;
             e->kids.push_back(unary());
             if (e->op == "+") return std::move(e->kids[0]);
+            sized(*e);
             return e;
         }
         if (isTypeWord() && peek().text != "void") {
@@ -371,6 +414,7 @@ class Parser {
                 e->text = next().text;
             }
             e->kids.push_back(unary());
+            sized(*e);
             return e;
         }
         return postfix();
@@ -384,6 +428,7 @@ class Parser {
             ix->kids.push_back(std::move(e));
             ix->kids.push_back(expression());
             expect("]");
+            sized(*ix);
             e = std::move(ix);
         }
         return e;
@@ -412,6 +457,7 @@ class Parser {
                     if (!accept(",")) break;
                 }
                 expect(")");
+                sized(*e);
             }
             return e;
         }
@@ -422,9 +468,10 @@ class Parser {
             while (accept(",")) e->kids.push_back(expression());
             expect(")");
             if (e->kids.size() == 1) return std::move(e->kids[0]);
+            sized(*e);
             if (e->kids.size() != 3 && e->kids.size() != 16)
-                throw CompileError(e->pos, "a tuple has 3 or 16 members, not " +
-                                               std::to_string(e->kids.size()));
+                throw CompileError(
+                    e->pos, "a tuple has 3 or 16 members, not " + std::to_string(e->kids.size()));
             return e;
         }
         if (isPunct("{")) {
@@ -435,6 +482,7 @@ class Parser {
                 if (!accept(",")) break;
             }
             expect("}");
+            sized(*e);
             return e;
         }
         fail("an expression");
@@ -442,6 +490,24 @@ class Parser {
 };
 
 }  // namespace
+
+const char *shaderKindName(ShaderKind k) {
+    switch (k) {
+        case ShaderKind::Surface:
+            return "surface";
+        case ShaderKind::Light:
+            return "light";
+        case ShaderKind::Displacement:
+            return "displacement";
+        case ShaderKind::Volume:
+            return "volume";
+        case ShaderKind::Imager:
+            return "imager";
+        case ShaderKind::Function:
+            return "function";
+    }
+    return "?";
+}
 
 TranslationUnit parse(const std::string &source, const std::string &file) {
     return Parser(tokenize(source, file)).unit();

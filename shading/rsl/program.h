@@ -20,22 +20,22 @@ struct Instr;
 using Kernel = void (*)(Exec &, const Instr &);
 
 struct Register {
-    Type type;               // storage resolved to Uniform or Varying
+    Type type;  // storage resolved to Uniform or Varying
     bool varying = false;
-    int slots = 1;           // floats per point (components x array length)
-    bool constant = false;   // a compile-time constant: `init` is its value
-    std::vector<float> init;          // the initial value (constants, parameter defaults)
-    std::vector<std::string> strings; // string registers: their values (arrays: one each)
-    std::string name;                 // variables and parameters; empty for temporaries
+    int slots = 1;                     // floats per point (components x array length)
+    bool constant = false;             // a compile-time constant: `init` is its value
+    std::vector<float> init;           // the initial value (constants, parameter defaults)
+    std::vector<std::string> strings;  // string registers: their values (arrays: one each)
+    std::string name;                  // variables and parameters; empty for temporaries
 };
 
 struct Instr {
     Kernel kernel = nullptr;
     int dst = -1;
     std::vector<int> args;
-    int imm = 0;      // an operation's own integer (component, space, count)
-    float fimm = 0;   // and float
-    std::string text; // and text (a space name, a function's name for messages)
+    int imm = 0;       // an operation's own integer (component, space, count)
+    float fimm = 0;    // and float
+    std::string text;  // and text (a space name, a function's name for messages)
     const struct Builtin *builtin = nullptr;
     SourcePos pos;
 };
@@ -44,11 +44,11 @@ enum class NodeKind { Op, If, Loop, Scope, Break, Continue, Illuminance, Illumin
 
 struct Node {
     NodeKind kind = NodeKind::Op;
-    Instr op;                    // Op
-    int cond = -1;               // If, Loop: the condition register
-    int depth = 0;               // enclosing loop levels (Loop, Scope: its own level)
-    int target = 0;              // Break, Continue: the level they leave
-    std::vector<Node> a, b, c;   // If: then, else; Loop: condition code, body, step; others: body
+    Instr op;                   // Op
+    int cond = -1;              // If, Loop: the condition register
+    int depth = 0;              // enclosing loop levels (Loop, Scope: its own level)
+    int target = 0;             // Break, Continue: the level they leave
+    std::vector<Node> a, b, c;  // If: then, else; Loop: condition code, body, step; others: body
     int args[4] = {-1, -1, -1, -1};  // illuminance: category, P, axis, angle (-1: absent)
     SourcePos pos;
 };
@@ -76,13 +76,13 @@ struct Program {
     std::vector<Node> body;
     std::vector<Parameter> params;
     std::vector<GlobalBinding> globals;
-    int loopLevels = 0;           // deepest nesting of loops and scopes
-    bool usesDerivatives = false; // Du, Dv, area, calculatenormal, texture filters
-    bool usesLights = false;      // illuminance, ambient, diffuse, specular...
-    bool hasIlluminate = false;   // light shaders: illuminate or solar (not an ambient light)
+    int loopLevels = 0;            // deepest nesting of loops and scopes
+    bool usesDerivatives = false;  // Du, Dv, area, calculatenormal, texture filters
+    bool usesLights = false;       // illuminance, ambient, diffuse, specular...
+    bool hasIlluminate = false;    // light shaders: illuminate or solar (not an ambient light)
     bool readsTextures = false;
-    bool usesSpaces = false;      // named coordinate systems (casts, transform)
-    std::string category;         // light shaders: the __category parameter's default
+    bool usesSpaces = false;  // named coordinate systems (casts, transform)
+    std::string category;     // light shaders: the __category parameter's default
     int findGlobal(const std::string &n) const {
         for (const GlobalBinding &g : globals)
             if (g.name == n) return g.reg;

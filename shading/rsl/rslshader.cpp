@@ -1,6 +1,5 @@
 #include "shading/rsl/rslshader.h"
 
-#include <atomic>
 #include <cmath>
 
 #include "renderer/util/perthread.h"
@@ -34,16 +33,21 @@ namespace {
 // The floats a RIB value gives for a parameter of type t, or false when the types disagree.
 bool acceptsDecl(const Type &t, const VarDecl &d) {
     switch (t.base) {
-        case Base::Float: return d.type == VarType::Float || d.type == VarType::Integer;
-        case Base::String: return d.type == VarType::String;
-        case Base::Color: return d.type == VarType::Color;
+        case Base::Float:
+            return d.type == VarType::Float || d.type == VarType::Integer;
+        case Base::String:
+            return d.type == VarType::String;
+        case Base::Color:
+            return d.type == VarType::Color;
         case Base::Point:
         case Base::Vector:
         case Base::Normal:
             return d.type == VarType::Point || d.type == VarType::Vector ||
                    d.type == VarType::Normal || d.type == VarType::HPoint;
-        case Base::Matrix: return d.type == VarType::Matrix;
-        default: return false;
+        case Base::Matrix:
+            return d.type == VarType::Matrix;
+        default:
+            return false;
     }
 }
 
@@ -58,8 +62,8 @@ std::vector<BoundParam> bindParams(const Program &program, const ParamList &para
             if (program.params[k].name == p.name) index = int(k);
         if (index < 0) {
             if (problems)
-                problems->push_back("shader \"" + program.name + "\" has no parameter \"" +
-                                    p.name + "\"; ignored");
+                problems->push_back("shader \"" + program.name + "\" has no parameter \"" + p.name +
+                                    "\"; ignored");
             continue;
         }
         const Type &t = program.params[size_t(index)].type;
@@ -71,7 +75,8 @@ std::vector<BoundParam> bindParams(const Program &program, const ParamList &para
         if (!ok) {
             if (problems)
                 problems->push_back("parameter \"" + p.name + "\" of shader \"" + program.name +
-                                    "\" is a " + typeName(t) + "; the value given does not fit, "
+                                    "\" is a " + typeName(t) +
+                                    "; the value given does not fit, "
                                     "ignored");
             continue;
         }
@@ -106,14 +111,16 @@ void fillVarying(Exec &x, int reg, const float *src, int comps) {
         return;
     }
     for (int c = 0; c < slots && c < comps; ++c)
-        for (int i = 0; i < n; ++i) d[size_t(c) * n + size_t(i)] = src[size_t(i) * comps + size_t(c)];
+        for (int i = 0; i < n; ++i)
+            d[size_t(c) * n + size_t(i)] = src[size_t(i) * comps + size_t(c)];
 }
 
 void fillUniform(Exec &x, int reg, const float *value, int count) {
     const int n = x.n, stride = x.stride(reg);
     float *d = x.ptr(reg);
     for (int c = 0; c < count && c < x.slots(reg); ++c)
-        std::fill(d + size_t(c) * stride, d + size_t(c) * stride + (x.varying(reg) ? n : 1), value[c]);
+        std::fill(d + size_t(c) * stride, d + size_t(c) * stride + (x.varying(reg) ? n : 1),
+                  value[c]);
 }
 
 void fillScalar(Exec &x, int reg, const float *src) {
@@ -153,26 +160,42 @@ void bindGlobals(Exec &x, const Program &prog, const ShadingBatch &b, const Shad
         auto vec = [&](const Vec3 *v) {
             if (v) fillVarying(x, r, &v->x, 3);
         };
-        if (n == "P" || n == "Ps") vec(b.P);
-        else if (n == "N") vec(b.N);
-        else if (n == "Ng") vec(b.Ng);
-        else if (n == "I") vec(b.I);
-        else if (n == "dPdu") vec(b.dPdu);
-        else if (n == "dPdv") vec(b.dPdv);
-        else if (n == "Cs") vec(b.Cs);
-        else if (n == "Os" || n == "Oi") vec(b.Os);
-        else if (n == "u") fillScalar(x, r, b.u);
-        else if (n == "v") fillScalar(x, r, b.v);
-        else if (n == "s") fillScalar(x, r, b.s);
-        else if (n == "t") fillScalar(x, r, b.t);
-        else if (n == "du") fillStep(x, r, b, true);
-        else if (n == "dv") fillStep(x, r, b, false);
+        if (n == "P" || n == "Ps")
+            vec(b.P);
+        else if (n == "N")
+            vec(b.N);
+        else if (n == "Ng")
+            vec(b.Ng);
+        else if (n == "I")
+            vec(b.I);
+        else if (n == "dPdu")
+            vec(b.dPdu);
+        else if (n == "dPdv")
+            vec(b.dPdv);
+        else if (n == "Cs")
+            vec(b.Cs);
+        else if (n == "Os" || n == "Oi")
+            vec(b.Os);
+        else if (n == "u")
+            fillScalar(x, r, b.u);
+        else if (n == "v")
+            fillScalar(x, r, b.v);
+        else if (n == "s")
+            fillScalar(x, r, b.s);
+        else if (n == "t")
+            fillScalar(x, r, b.t);
+        else if (n == "du")
+            fillStep(x, r, b, true);
+        else if (n == "dv")
+            fillStep(x, r, b, false);
         else if (n == "E") {
             Vec3 e = ctx.spaces ? ctx.spaces->eye : Vec3(0.0f);
             fillUniform(x, r, &e.x, 3);
         } else if (n == "time") {
-            if (b.time) fillScalar(x, r, b.time);
-            else fillUniform(x, r, &b.shadingTime, 1);
+            if (b.time)
+                fillScalar(x, r, b.time);
+            else
+                fillUniform(x, r, &b.shadingTime, 1);
         } else if (n == "dtime") {
             float dt = ctx.shutterClose - ctx.shutterOpen;
             fillUniform(x, r, &dt, 1);
@@ -186,34 +209,34 @@ void bindGlobals(Exec &x, const Program &prog, const ShadingBatch &b, const Shad
     }
 }
 
-// Writes the instance's values (or runs the defaults), then the primitive variables of the same
-// name over them.
-void bindParameters(Exec &x, const Program &prog, const std::vector<BoundParam> &bound,
-                    const ShadingBatch &b, const Mat4 *worldFromShader) {
+// Writes the instance's values (`given[k]`: parameter k's, or null to run its default), then
+// the primitive variables of the same name over them (`vars`: the surface's, or none).
+void bindParameters(Exec &x, const Program &prog, const std::vector<const BoundParam *> &given,
+                    const std::vector<BatchVar> *vars, const Mat4 *worldFromShader) {
     for (size_t k = 0; k < prog.params.size(); ++k) {
         const Parameter &p = prog.params[k];
-        const BoundParam *given = nullptr;
-        for (const BoundParam &bp : bound)
-            if (bp.param == int(k)) given = &bp;
-        if (!given) {
+        const BoundParam *g = given[k];
+        if (!g) {
             execute(x, p.init);
             x.mask.setAll(x.n);
         } else if (p.type.base == Base::String) {
             auto &s = x.strings[size_t(p.reg)];
-            for (size_t e = 0; e < s.size() && e < given->strings.size(); ++e) s[e] = given->strings[e];
+            for (size_t e = 0; e < s.size() && e < g->strings.size(); ++e) s[e] = g->strings[e];
         } else if (p.type.isPointLike() && worldFromShader) {
             // RIB values of geometric parameters are in the shader's space.
-            Vec3 v(given->floats[0], given->floats[1], given->floats[2]);
-            Vec3 w = p.type.base == Base::Point    ? transformPoint(*worldFromShader, v)
-                     : p.type.base == Base::Vector ? transformVector(*worldFromShader, v)
-                                                   : transformNormal(glm::transpose(glm::inverse(*worldFromShader)), v);
+            Vec3 v(g->floats[0], g->floats[1], g->floats[2]);
+            Vec3 w = p.type.base == Base::Point ? transformPoint(*worldFromShader, v)
+                     : p.type.base == Base::Vector
+                         ? transformVector(*worldFromShader, v)
+                         : transformNormal(glm::transpose(glm::inverse(*worldFromShader)), v);
             fillUniform(x, p.reg, &w.x, 3);
         } else {
-            fillUniform(x, p.reg, given->floats.data(), int(given->floats.size()));
+            fillUniform(x, p.reg, g->floats.data(), int(g->floats.size()));
         }
-        if (x.varying(p.reg) && p.type.base != Base::String)
-            if (const BatchVar *v = b.findVar(p.name); v && v->components == p.type.slots())
-                fillVarying(x, p.reg, v->data, v->components);
+        if (vars && x.varying(p.reg) && p.type.base != Base::String)
+            for (const BatchVar &v : *vars)
+                if (v.name == p.name && v.components == p.type.slots())
+                    fillVarying(x, p.reg, v.data, v.components);
     }
 }
 
@@ -231,17 +254,24 @@ struct RunScratch {
     Exec exec;
     LightCache lights;
     std::vector<std::string> warnings;
+    // Programs with parameters made varying, as this thread last asked the source for them.
+    std::map<std::set<std::string>, std::shared_ptr<const Program>> variants;
 };
 
 class RslShaderBase {
   public:
-    RslShaderBase(std::shared_ptr<const ShaderSource> source, std::shared_ptr<const Program> program,
-                  std::vector<BoundParam> params, Diagnostics *diagnostics, SourceLocation where)
+    RslShaderBase(std::shared_ptr<const ShaderSource> source,
+                  std::shared_ptr<const Program> program, std::vector<BoundParam> params,
+                  Diagnostics *diagnostics, SourceLocation where)
         : source_(std::move(source)),
           program_(std::move(program)),
           params_(std::move(params)),
+          given_(program_->params.size(), nullptr),
           diagnostics_(diagnostics),
-          where_(std::move(where)) {}
+          where_(std::move(where)) {
+        // Every variant of the program has the same parameters in the same order.
+        for (const BoundParam &p : params_) given_[size_t(p.param)] = &p;
+    }
 
   protected:
     // The program for this batch: the instance's own, or a variant with more varying params.
@@ -249,12 +279,16 @@ class RslShaderBase {
         if (b.vars.empty()) return program_;
         std::set<std::string> extra = varyingOverrides(*program_, b);
         if (extra.empty()) return program_;
-        return source_->program(program_->name, extra);
+        auto &variants = scratch_.local().variants;
+        auto it = variants.find(extra);
+        if (it != variants.end()) return it->second;
+        return variants[extra] = source_->program(program_->name, extra);
     }
 
-    // Runs the program over the batch; the result stays in the returned scratch's registers.
+    // Runs the program over the batch in the given spaces, with the batch's primitive variables
+    // or without; the result stays in the returned scratch's registers.
     RunScratch &run(const Program &prog, const ShadingBatch &b, const ShadingContext &ctx,
-                    const Mat4 *worldFromShader) const {
+                    const Mat4 *worldFromObject, const Mat4 *worldFromShader, bool primvars) const {
         RunScratch &s = scratch_.local();
         Exec &x = s.exec;
         prepare(x, prog, b.size);
@@ -263,15 +297,16 @@ class RslShaderBase {
         s.lights.ready = false;
         x.lights = &s.lights;
         x.gridNu = b.gridNu, x.gridNv = b.gridNv;
+        x.loopLimit = ctx.shaderLoopLimit;
+        x.worldFromObject = worldFromObject, x.worldFromShader = worldFromShader;
         x.regL = prog.findGlobal("L");
         x.regCl = prog.findGlobal("Cl");
         s.warnings.clear();
         x.warnings = &s.warnings;
         bindGlobals(x, prog, b, ctx);
-        bindParameters(x, prog, params_, b, worldFromShader);
+        bindParameters(x, prog, given_, primvars ? &b.vars : nullptr, worldFromShader);
         x.mask.setAll(b.size);
         execute(x, prog.body);
-        points_ += uint64_t(b.size);
         if (diagnostics_)
             for (const std::string &w : s.warnings)
                 diagnostics_->warningOnce("rsl:" + w, where_, w);
@@ -287,10 +322,10 @@ class RslShaderBase {
     std::shared_ptr<const ShaderSource> source_;
     std::shared_ptr<const Program> program_;
     std::vector<BoundParam> params_;
+    std::vector<const BoundParam *> given_;  // by parameter index
     Diagnostics *diagnostics_;
     SourceLocation where_;
     mutable PerThread<RunScratch> scratch_;
-    mutable std::atomic<uint64_t> points_{0}, dropped_{0};
 };
 
 class RslSurface : public SurfaceShader, RslShaderBase {
@@ -299,27 +334,25 @@ class RslSurface : public SurfaceShader, RslShaderBase {
 
     void shade(ShadingBatch &b, const ShadingContext &ctx) const override {
         auto prog = programFor(b);
-        RunScratch &s = run(*prog, b, ctx, b.worldFromShader ? b.worldFromShader : b.worldFromObject);
+        // A surface's shader space is its object space (Surface sets no space of its own here).
+        RunScratch &s = run(*prog, b, ctx, b.worldFromObject, b.worldFromObject, true);
         Exec &x = s.exec;
         int ci = prog->findGlobal("Ci"), oi = prog->findGlobal("Oi");
-        uint64_t dropped = 0;
+        bool dropped = false;
         for (int i = 0; i < b.size; ++i) {
             Color C = ci >= 0 ? colorAt(x, ci, i) : Color(0.0f);
             Color O = oi >= 0 ? colorAt(x, oi, i) : b.Os[i];
             // A NaN or Inf never reaches a pixel: the point is dropped (transparent, black).
             if (!std::isfinite(C.x + C.y + C.z + O.x + O.y + O.z)) {
                 C = O = Color(0.0f);
-                ++dropped;
+                dropped = true;
             }
             b.Ci[i] = C, b.Oi[i] = O;
         }
-        if (dropped) {
-            dropped_ += dropped;
-            if (diagnostics_)
-                diagnostics_->warningOnce("rsl-nan:" + prog->name, where_,
-                                          "shader \"" + prog->name + "\" (" + source_->path() +
-                                              ") gave NaN or Inf: those points are dropped");
-        }
+        if (dropped && diagnostics_)
+            diagnostics_->warningOnce("rsl-nan:" + prog->name, where_,
+                                      "shader \"" + prog->name + "\" (" + source_->path() +
+                                          ") gave NaN or Inf: those points are dropped");
         if (b.outputs)
             for (const Parameter &p : prog->params) {
                 if (!p.output || p.type.base == Base::String || p.type.isArray()) continue;
@@ -353,16 +386,11 @@ class RslLight : public LightShader, RslShaderBase {
     bool isAmbient() const override { return !program_->hasIlluminate; }
     const std::string &category() const override { return category_; }
 
-    void illuminate(const ShadingBatch &surface, const ShadingContext &ctx, Vec3 *L,
+    // The light runs on the surface's points, in its own space, without the surface's
+    // primitive variables.
+    void illuminate(const ShadingBatch &b, const ShadingContext &ctx, Vec3 *L,
                     Color *Cl) const override {
-        // The light runs on the surface's points, in its own shader space, with no primitive
-        // variables of the surface's.
-        ShadingBatch b = surface;
-        b.worldFromShader = &worldFromLight_;
-        b.worldFromObject = &worldFromLight_;
-        b.vars.clear();
-        b.outputs = nullptr;
-        RunScratch &s = run(*program_, b, ctx, &worldFromLight_);
+        RunScratch &s = run(*program_, b, ctx, &worldFromLight_, &worldFromLight_, false);
         Exec &x = s.exec;
         int lr = program_->findGlobal("L"), cr = program_->findGlobal("Cl");
         for (int i = 0; i < b.size; ++i) {

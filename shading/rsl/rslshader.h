@@ -50,12 +50,6 @@ struct BoundParam {
 std::vector<BoundParam> bindParams(const Program &program, const ParamList &params,
                                    std::vector<std::string> *problems);
 
-// Counts and warnings a shader's runs collect (for --stats and one-time warnings).
-struct ShaderRunStats {
-    std::atomic<uint64_t> droppedSamples{0};
-    std::atomic<uint64_t> points{0};
-};
-
 std::shared_ptr<SurfaceShader> makeRslSurface(std::shared_ptr<const ShaderSource> source,
                                               std::shared_ptr<const Program> program,
                                               std::vector<BoundParam> params,
@@ -64,7 +58,8 @@ std::shared_ptr<SurfaceShader> makeRslSurface(std::shared_ptr<const ShaderSource
 // A light shader in world space (worldFromLight: its shader space).
 std::shared_ptr<LightShader> makeRslLight(std::shared_ptr<const ShaderSource> source,
                                           std::shared_ptr<const Program> program,
-                                          std::vector<BoundParam> params, const Mat4 &worldFromLight,
-                                          Diagnostics *diagnostics, SourceLocation where);
+                                          std::vector<BoundParam> params,
+                                          const Mat4 &worldFromLight, Diagnostics *diagnostics,
+                                          SourceLocation where);
 
 }  // namespace penumbra::rsl

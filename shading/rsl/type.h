@@ -16,9 +16,8 @@ struct Type {
 
     static Type voidType() { return {Base::Void}; }
     bool isTriple() const {
-        return arraySize == 0 &&
-               (base == Base::Color || base == Base::Point || base == Base::Vector ||
-                base == Base::Normal);
+        return arraySize == 0 && (base == Base::Color || base == Base::Point ||
+                                  base == Base::Vector || base == Base::Normal);
     }
     bool isPointLike() const {  // point, vector or normal: the geometric triples
         return arraySize == 0 &&
@@ -35,10 +34,14 @@ struct Type {
             case Base::Color:
             case Base::Point:
             case Base::Vector:
-            case Base::Normal: return 3;
-            case Base::Matrix: return 16;
-            case Base::Void: return 0;
-            default: return 1;
+            case Base::Normal:
+                return 3;
+            case Base::Matrix:
+                return 16;
+            case Base::Void:
+                return 0;
+            default:
+                return 1;
         }
     }
     int slots() const { return components() * (arraySize > 0 ? arraySize : 1); }
@@ -47,21 +50,33 @@ struct Type {
 
 inline const char *baseName(Base b) {
     switch (b) {
-        case Base::Float: return "float";
-        case Base::Color: return "color";
-        case Base::Point: return "point";
-        case Base::Vector: return "vector";
-        case Base::Normal: return "normal";
-        case Base::Matrix: return "matrix";
-        case Base::String: return "string";
-        case Base::Void: return "void";
+        case Base::Float:
+            return "float";
+        case Base::Color:
+            return "color";
+        case Base::Point:
+            return "point";
+        case Base::Vector:
+            return "vector";
+        case Base::Normal:
+            return "normal";
+        case Base::Matrix:
+            return "matrix";
+        case Base::String:
+            return "string";
+        case Base::Void:
+            return "void";
     }
     return "?";
 }
 
 inline std::string typeName(const Type &t) {
     std::string s = baseName(t.base);
-    if (t.arraySize > 0) s += "[" + std::to_string(t.arraySize) + "]";
+    if (t.arraySize > 0) {
+        s += '[';
+        s += std::to_string(t.arraySize);
+        s += ']';
+    }
     return s;
 }
 
