@@ -34,7 +34,8 @@ if(PENUMBRA_SANITIZE)
 endif()
 
 # -DPENUMBRA_FUZZ=ON (with clang): coverage for libFuzzer everywhere, and the penumbra_fuzz
-# target (tests/fuzz/rib_fuzzer.cpp). tools/fuzz configures, builds and runs it.
+# (tests/fuzz/rib_fuzzer.cpp) and penumbra_shader_fuzz (tests/fuzz/shader_fuzzer.cpp) targets.
+# tools/fuzz configures, builds and runs them.
 option(PENUMBRA_FUZZ "Build the libFuzzer target (clang)" OFF)
 if(PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
@@ -178,7 +179,7 @@ if(BUILD_TESTING)
       ${CMAKE_CURRENT_SOURCE_DIR}/examples/hider_unit_test)
   set_tests_properties("cli:the installed hider package builds and passes the standalone example"
     PROPERTIES TIMEOUT 300)
-  # tools/bench end to end (two builds, a history line, the README table), without callgrind.
+  # tools/bench end to end (two builds, a history line, the docs table), without callgrind.
   add_test(NAME "cli:tools/bench measures a scene, appends its history and writes the table"
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_bench.sh $<TARGET_FILE:penumbra>)
   # A test case whose name catch_discover_tests splits would pass without running: fail instead.
@@ -223,7 +224,7 @@ if(BUILD_TESTING)
   endforeach()
 endif()
 
-# tools/farm on a real one-node Slurm cluster (../shared/farm/start.sh); one cluster at a time.
+# tools/farm on a real one-node Slurm cluster (tools/slurm-local); one cluster at a time.
 if(BUILD_TESTING)
   foreach(case
       "identical|a 6-frame shot through tools/farm submit --wait equals a local render"
@@ -257,8 +258,12 @@ if(PENUMBRA_FUZZ)
   add_executable(penumbra_fuzz tests/fuzz/rib_fuzzer.cpp)
   target_link_libraries(penumbra_fuzz PRIVATE penumbra_ri)
   target_link_options(penumbra_fuzz PRIVATE -fsanitize=fuzzer)
+  # Shading-language sources: preprocessor, parser, compiler and a run over a small grid.
+  add_executable(penumbra_shader_fuzz tests/fuzz/shader_fuzzer.cpp)
+  target_link_libraries(penumbra_shader_fuzz PRIVATE penumbra_ri)
+  target_link_options(penumbra_shader_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
 
-# tools/convergence: the samplers' error against N on motion and defocus (README table).
+# tools/convergence: the samplers' error against N on motion and defocus (docs/pipeline.md table).
 add_executable(penumbra_convergence tools/convergence.cpp)
 target_link_libraries(penumbra_convergence PRIVATE penumbra_core)

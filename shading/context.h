@@ -4,7 +4,9 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
+#include "renderer/util/perthread.h"
 #include "shading/batch.h"
 #include "shading/light.h"
 #include "shading/rays.h"
@@ -23,6 +25,27 @@ struct ShadingSpaces {
     std::map<std::string, Mat4> worldFromNamed;  // CoordinateSystem
 };
 
+// What shaders did that --stats reports, per thread: the points each shader (by name) left
+// with a NaN or an infinity in Ci or Oi, which were dropped.
+struct ShaderCounts {
+    std::map<std::string, uint64_t> nanPoints;
+    ShaderCounts &operator+=(const ShaderCounts &o) {
+        for (const auto &[name, n] : o.nanPoints) nanPoints[name] += n;
+        return *this;
+    }
+};
+
+// What a shader's attribute() and option() may ask of the renderer: a named value of the
+// batch's attributes or of the frame's options, as floats or as a string.
+class RendererQueries {
+  public:
+    virtual ~RendererQueries() = default;
+    virtual bool attribute(const std::string &name, std::vector<float> &floats,
+                           std::string &text) const = 0;
+    virtual bool option(const std::string &name, std::vector<float> &floats,
+                        std::string &text) const = 0;
+};
+
 struct ShadingContext {
     const LightList &lights;
     const TextureService &textures;
@@ -37,6 +60,8 @@ struct ShadingContext {
     SpecularConvention specular = SpecularConvention::PRMan;  // Option "shading" "specular"
     const ShadingSpaces *spaces = nullptr;  // null: only world, object and shader space
     int shaderLoopLimit = 10000000;         // iterations a shader's loop may run per point
+    const PerThread<ShaderCounts> *counts = nullptr;  // null: nothing counted
+    const RendererQueries *queries = nullptr;         // null: attribute() and option() find none
 
     bool tracing() const { return rays && traceReflections; }
     // The time of ray k of `count` that point i sends: a ray-traced point's own time, or for a

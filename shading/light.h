@@ -81,6 +81,14 @@ std::shared_ptr<const LightVisibility> makeMapVisibility(
     std::vector<std::shared_ptr<const ShadowMap>> maps, std::vector<std::string> names,
     const ShadowLookup &lookup, Vec3 from, SourceLocation where);
 
+// One of a light shader's parameters at every point it last lit on this thread, for message
+// passing (a surface's lightsource("name", v)): component c of point i at [c * n + i].
+struct LightMessage {
+    std::string name;
+    int components = 1;
+    std::vector<float> values;
+};
+
 class LightShader {
   public:
     virtual ~LightShader() = default;
@@ -98,6 +106,9 @@ class LightShader {
     virtual void illuminate(const ShadingBatch &b, const ShadingContext &ctx, Vec3 *L,
                             Color *Cl) const = 0;
     virtual LightCounters counters() const { return {}; }
+    // Its parameters' values over the n points of its last illuminate() on this thread (a
+    // shading-language light's; the built-ins send none).
+    virtual void messages(int /*n*/, std::vector<LightMessage> & /*out*/) const {}
     // See LightVisibility::loadMaps.
     virtual void loadMaps(const TextureService &) const {}
 };

@@ -442,3 +442,77 @@ TEST_CASE("RSL light shaders: illuminate cones and illuminance categories", "[rs
     auto other = renderRib(header + "Surface \"keyonly\" \"cat\" \"-key\"\n" + quad);
     CHECK(other.film->pixel(10, 0)[0] == 0.0f);
 }
+
+TEST_CASE(
+    "RSL message passing: lightsource() reads the light's parameters, __nondiffuse lights "
+    "give no diffuse()",
+    "[rsl]") {
+    Scratch scratch("rsl-messages");
+    std::ofstream(scratch.path("taglight.sl"))
+        << "light taglight(float intensity = 1; output float tag = 0; float __nondiffuse = 0;) {\n"
+           "  illuminate(point \"shader\" (0, 0, 0)) Cl = intensity;\n}\n";
+    std::ofstream(scratch.path("tagsum.sl"))
+        << "surface tagsum() {\n  float sum = 0, missing = 0;\n"
+           "  illuminance(P) {\n    float t = 0;\n"
+           "    if (lightsource(\"tag\", t) == 1) sum += t;\n"
+           "    if (lightsource(\"nosuch\", t) == 1) missing += 1;\n  }\n"
+           "  Oi = 1; Ci = color(sum, missing, 0);\n}\n";
+    std::ofstream(scratch.path("lambert.sl"))
+        << "surface lambert() {\n  normal Nf = faceforward(normalize(N), I);\n"
+           "  Oi = 1; Ci = diffuse(Nf);\n}\n";
+    std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                         "\"]\nFormat 1 1 1\nProjection \"orthographic\"\n"
+                         "ScreenWindow -0.5 0.5 -0.5 0.5\nPixelSamples 1 1\n"
+                         "PixelFilter \"box\" 1 1\nWorldBegin\n"
+                         "LightSource \"taglight\" 1 \"intensity\" [2] \"tag\" [3] "
+                         "\"__nondiffuse\" [1]\n"
+                         "LightSource \"taglight\" 2 \"intensity\" [5] \"tag\" [4]\n";
+    std::string quad = "Polygon \"P\" [-1 -1 10  1 -1 10  1 1 10  -1 1 10]\nWorldEnd\n";
+    auto tags = renderRib(header + "Surface \"tagsum\"\n" + quad);
+    CHECK(tags.film->pixel(0, 0)[0] == Approx(7.0f));  // 3 + 4: each light's own tag
+    CHECK(tags.film->pixel(0, 0)[1] == 0.0f);          // a parameter no light has
+    auto lit = renderRib(header + "Surface \"lambert\"\n" + quad);
+    // The first light is __nondiffuse: 5 (times the cosine across the pixel), not 2 + 5.
+    CHECK(lit.film->pixel(0, 0)[0] == Approx(5.0f).epsilon(0.02));
+}
+
+TEST_CASE("RSL attribute() and option() read the renderer's values", "[rsl]") {
+    Scratch scratch("rsl-queries");
+    std::ofstream(scratch.path("ask.sl"))
+        << "surface ask() {\n  string id = \"\";\n  float rate = 0, level = 0, nothing = 5;\n"
+           "  float format[3] = {0, 0, 0};\n"
+           "  float named = attribute(\"identifier:name\", id);\n"
+           "  attribute(\"ShadingRate\", rate);\n  attribute(\"user:level\", level);\n"
+           "  option(\"Format\", format);\n"
+           "  float none = attribute(\"no:such\", nothing);\n"
+           "  Oi = 1;\n  Ci = color(named * (id == \"hero\" ? 1 : 0) + none, rate,\n"
+           "                format[0] + level + nothing);\n}\n";
+    auto r = renderRib("Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                       "\"]\nFormat 2 1 1\nProjection \"orthographic\"\n"
+                       "ScreenWindow -1 1 -0.5 0.5\nPixelSamples 1 1\nPixelFilter \"box\" 1 1\n"
+                       "WorldBegin\nAttribute \"identifier\" \"name\" [\"hero\"]\n"
+                       "ShadingRate 0.5\nAttribute \"user\" \"float level\" [7]\n"
+                       "Surface \"ask\"\n"
+                       "Polygon \"P\" [-2 -2 10  2 -2 10  2 2 10  -2 2 10]\nWorldEnd\n");
+    const float *p = r.film->pixel(0, 0);
+    CHECK(p[0] == Approx(1.0f));   // found, and the name; the missing attribute returns 0
+    CHECK(p[1] == Approx(0.5f));   // ShadingRate
+    CHECK(p[2] == Approx(14.0f));  // Format's x resolution 2, user:level 7, `nothing` untouched
+}
+
+TEST_CASE("A shader's NaN and Inf points are dropped and counted per shader", "[rsl]") {
+    Scratch scratch("rsl-nan");
+    std::ofstream(scratch.path("blowup.sl"))
+        << "surface blowup() {\n  float z = u - u;\n  Oi = 1;\n"
+           "  Ci = (s < 0.5) ? color(pow(z, -1)) : color(1);\n}\n";
+    auto r = renderRib("Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                       "\"]\nFormat 8 8 1\nProjection \"orthographic\"\n"
+                       "PixelFilter \"box\" 1 1\nWorldBegin\nSurface \"blowup\"\n"
+                       "Polygon \"P\" [-1 -1 1  1 -1 1  1 1 1  -1 1 1]\nWorldEnd\n");
+    REQUIRE(r.stats.nanPoints.size() == 1);
+    CHECK(r.stats.nanPoints[0].first == "blowup");
+    CHECK(r.stats.nanPoints[0].second > 0);
+    for (int x = 0; x < 8; ++x) CHECK(std::isfinite(r.film->pixel(x, 4)[0]));
+    CHECK(r.film->pixel(7, 4)[0] == Approx(1.0f));  // s >= 0.5 shades as written
+    CHECK_THAT(statsJson({r.stats}), Catch::Contains("\"nan_points_dropped\""));
+}

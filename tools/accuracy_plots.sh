@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tools/accuracy_plots.sh [PENUMBRA]: the README's "What accuracy costs" plots. Runs
+# tools/accuracy_plots.sh [PENUMBRA]: the plots of docs/accuracy.md. Runs
 # `penumbra accuracy` on figures 4, 6 and 7 of the paper and on figure 4 with PixelVariance (an
 # adaptive example, ray traced: REYES's shading floor would hide what adaptive sampling saves),
 # each at half size against the default ray-traced reference; writes

@@ -4,10 +4,16 @@
 # shutter open), then with each approximation swapped for rays in turn (Attribute "light"
 # "shadows" ["raytrace"], Attribute "reflection" "map" ["raytrace"], then the ray tracer itself),
 # against a ray-traced reference at 16 times the samples. Prints a Markdown table of time and
-# error (rmse, FLIP) per variant.
-#   tools/approximations.sh [PENUMBRA] [SCENE.rib ...]
+# error (rmse, FLIP) per variant. With --docs (and the default scenes) the tables also replace
+# those between the approximations markers of docs/raytrace.md.
+#   tools/approximations.sh [--docs] [PENUMBRA] [SCENE.rib ...]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+docs=""
+if [ "${1:-}" = --docs ]; then
+    docs="$root/docs/raytrace.md"
+    shift
+fi
 pen="${1:-$root/build/penumbra}"
 shift || true
 scenes=("$@")
@@ -15,6 +21,7 @@ scenes=("$@")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$root/scenes/." "$work/"
+tables="$work/tables.md"
 seconds() {
     local t0 t1
     t0=$(date +%s.%N)
@@ -23,7 +30,7 @@ seconds() {
     printf '%.2f' "$(echo "$t1 - $t0" | bc)"
 }
 metric() { python3 -c "import json,sys; print('%.5f' % json.load(open(sys.argv[1]))[sys.argv[2]])" "$1" "$2"; }
-for scene in "${scenes[@]}"; do
+for scene in "${scenes[@]}"; do (
     name=$(basename "$scene" .rib)
     dir="$work/$(basename "$(dirname "$scene")")"
     [ -d "$dir" ] || { dir="$work/x"; mkdir -p "$dir"; cp "$scene" "$dir/"; }
@@ -50,4 +57,16 @@ for scene in "${scenes[@]}"; do
     done
     echo
     cd "$work"
-done
+) | tee -a "$tables"; done
+if [ -n "$docs" ]; then
+    python3 - "$docs" "$tables" << 'PY'
+import sys
+page, tables = sys.argv[1], open(sys.argv[2]).read().strip()
+begin, end = "<!-- approximations:begin (tools/approximations.sh --docs) -->", "<!-- approximations:end -->"
+text = open(page).read()
+if begin not in text or end not in text:
+    sys.exit(f"approximations: {page} has no markers")
+head, rest = text.split(begin, 1)
+open(page, "w").write(head + begin + "\n\n" + tables + "\n\n" + end + rest.split(end, 1)[1])
+PY
+fi

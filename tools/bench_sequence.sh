@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sequence benchmarks (issue 10; figures in the README and the closing note), not timed tests:
+# Sequence benchmarks (issue 10; figures in docs/sequences-and-farm.md), not timed tests:
 #   tools/bench_sequence.sh PENUMBRA [OLD_PENUMBRA] [memory|throughput|farm]...
 # memory:     peak resident memory for 20, 400 and 4,000 frames of the same content
 #             (tools/make_sequence_bench.py, 1,000 moving spheres a frame, on standard input)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# tools/docs_images.sh [PENUMBRA]: re-renders the README's plain pictures (docs/images/) from
-# their scenes and corpus files, in scratch copies, resized to the README's sizes. The paper
+# tools/docs_images.sh [PENUMBRA]: re-renders the docs' plain pictures (docs/images/) from
+# their scenes and corpus files, in scratch copies, resized to the docs' sizes. The paper
 # figures and the comparison pictures come from tools/render_paper_scene.sh and penumbra compare.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -22,6 +22,7 @@ picture() {
 }
 picture default "$here/scenes" default.rib default.png 640x360 R,G,B,A
 picture fan "$here/scenes" fan.rib fan.png 400x300 R,G,B
+picture stripes "$here/examples/stripes" stripes.rib stripes.png 480x270 R,G,B
 picture spheres_both "$here/scenes" bench/spheres_both.rib spheres_both.png 480x270 R,G,B
 picture subdiv_torus "$here/scenes" bench/subdiv_torus.rib subdiv_torus.png 480x270 R,G,B
 picture bezier "$corpus/examples/features" curves/bezier.rib bezier.tif 360x270 R,G,B

@@ -3,8 +3,8 @@
 # default scene ("render", the default) or runs the whole test suite ("test": the release
 # build's tests, then the unit tests and hostile inputs again under AddressSanitizer and
 # UndefinedBehaviorSanitizer), or everything, the RIB corpus too, under the sanitizers
-# ("sanitize"). ffmpeg makes the sequence previews (tools/movie); slurm-wlm, munge and bc run
-# the farm tests on a one-node cluster of this machine (tools/farm); python3-matplotlib draws
+# ("sanitize"). ffmpeg makes the sequence previews (tools/movie); slurm-wlm and munge run
+# the farm tests on a one-node cluster of this machine (tools/slurm-local, tools/farm); python3-matplotlib draws
 # the plots of penumbra accuracy --plot.
 set -euo pipefail
 cd "$(dirname "$0")/.."

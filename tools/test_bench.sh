@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tools/bench end to end, without callgrind (too slow for the suite): two builds on one scene
 # with its runs on one thread beside them (--scaling), a history line with the figures, the
-# baseline's and the scaling, and the README tables written from it.
+# baseline's and the scaling, and the docs tables written from it.
 # Usage: tools/test_bench.sh BUILD/penumbra
 set -euo pipefail
 bin=$(realpath "$1")
@@ -27,12 +27,12 @@ assert abs(c["wall_n_s"] - m["walls_s"][0]) < 0.001, (c, m)
 assert abs(c["by_medians"] - c["wall_1_s"] / c["wall_n_s"]) < 0.01, c
 assert c["by_medians"] == c["by_fastest"] == c["pairwise"] and c["in_process"] > 0, c
 PY
-printf 'before\n<!-- bench:begin (tools/bench --readme writes this table) -->\nold\n<!-- bench:end -->\nafter\n' \
-    > "$work/README.md"
-"$root/tools/bench" --readme-only --history "$work/h.jsonl" --readme-file "$work/README.md" > /dev/null
-grep -q '^| torus | 10,000-face' "$work/README.md" || { cat "$work/README.md"; exit 1; }
-grep -Eq '^\| torus \| [0-9.]+ s \| [0-9.]+ s \(2\) \| [0-9.]+x \|' "$work/README.md" ||
-    { cat "$work/README.md"; exit 1; }
-! grep -q '^old$' "$work/README.md"
-grep -q '^after$' "$work/README.md"
+printf 'before\n<!-- bench:begin (tools/bench --docs writes this table) -->\nold\n<!-- bench:end -->\nafter\n' \
+    > "$work/performance.md"
+"$root/tools/bench" --docs-only --history "$work/h.jsonl" --docs-file "$work/performance.md" > /dev/null
+grep -q '^| torus | 10,000-face' "$work/performance.md" || { cat "$work/performance.md"; exit 1; }
+grep -Eq '^\| torus \| [0-9.]+ s \| [0-9.]+ s \(2\) \| [0-9.]+x \|' "$work/performance.md" ||
+    { cat "$work/performance.md"; exit 1; }
+! grep -q '^old$' "$work/performance.md"
+grep -q '^after$' "$work/performance.md"
 echo "tools/bench: ok"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The farm tests (ctest entries "cli:farm: ..."): tools/farm against a real one-node Slurm cluster
-# started on this machine by ../shared/farm/start.sh.
+# started on this machine by tools/slurm-local.
 #   tools/test_farm.sh PENUMBRA SOURCE_DIR CASE
 # CASE: identical   a 6-frame shot through `tools/farm submit --wait` equals a local render
 #       resubmit    a task killed mid-frame; submitting again completes the shot
@@ -10,7 +10,7 @@
 set -euo pipefail
 penumbra=$(realpath "$1") src=$(realpath "$2") case=$3
 farm="$src/tools/farm"
-cluster="$src/../shared/farm"
+local_slurm="$src/tools/slurm-local"
 work=$(mktemp -d)
 fail() { echo "FAIL: $*"; exit 1; }
 
@@ -34,19 +34,17 @@ if [ "$case" = noslurm ]; then
     exit 0
 fi
 
-if [ "$(id -u)" != 0 ] || ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null \
-    || ! command -v bc > /dev/null || [ ! -x "$cluster/start.sh" ] && [ ! -f "$cluster/start.sh" ]; then
-    echo "skipped: the farm tests need root, the Debian packages slurm-wlm munge bc and $cluster"
+if [ "$(id -u)" != 0 ] || ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
+    echo "skipped: the farm tests need root and the Debian packages slurm-wlm munge"
     exit 77
 fi
-export FARM_DIR="$work/cluster"
-export SLURM_CONF="$FARM_DIR/run/slurm.conf"
+export SLURM_CONF="$work/cluster/slurm.conf"
 cleanup() {
-    bash "$cluster/stop.sh" > /dev/null 2>&1 || true
+    "$local_slurm" stop "$work/cluster" > /dev/null 2>&1 || true
     rm -rf "$work"
 }
 trap cleanup EXIT
-bash "$cluster/start.sh"
+"$local_slurm" start "$work/cluster"
 
 # A local render of the same frames, to compare with: the images must be identical.
 same_images() {  # DIR_A DIR_B FRAMES...

@@ -185,6 +185,8 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
     spaces = shadingSpaces(camera, scene);
     shading.spaces = &spaces;
     shading.shaderLoopLimit = options.shaderLoopLimit;
+    shading.counts = &shaderCounts;
+    shading.options = &options;
     if (options.motionBlur())
         shading.shutterOpen = options.shutterOpen, shading.shutterClose = options.shutterClose;
 }
@@ -414,6 +416,8 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
         stats.memory.shadowMaps += s.mapBytes;
         stats.lights.push_back(s);
     }
+    for (const auto &[name, n] : frame.shaderCounts.sum().nanPoints)
+        stats.nanPoints.push_back({name, n});
     return {stats, std::make_shared<Film>(std::move(frame.film))};
 }
 

@@ -60,6 +60,7 @@ struct FrameContext {
     const RayScene *rays;  // the frame's ray-tracing scene, when it traces
     ShadingSpaces spaces;  // the coordinate systems shaders name
     ShadingSetup shading;
+    PerThread<ShaderCounts> shaderCounts;
     Film film;
 };
 

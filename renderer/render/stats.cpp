@@ -131,8 +131,16 @@ std::string statsJson(const std::vector<FrameStats> &frames, const SequenceStats
               << ", \"lookups\": " << s.lookups << ", \"lookup_time_s\": " << s.lookupSeconds
               << "}";
         }
+        o << "]";
+        if (!f.nanPoints.empty()) {
+            o << ", \"shaders\": [";
+            for (size_t k = 0; k < f.nanPoints.size(); ++k)
+                o << (k ? ", " : "") << "{\"name\": " << jsonString(f.nanPoints[k].first)
+                  << ", \"nan_points_dropped\": " << f.nanPoints[k].second << "}";
+            o << "]";
+        }
         const MemoryStats &m = f.memory;
-        o << "], \"memory_peak_bytes\": " << f.memoryPeakBytes
+        o << ", \"memory_peak_bytes\": " << f.memoryPeakBytes
           << ", \"memory\": {\"peak\": " << f.memoryPeakBytes << ", \"at_start\": " << m.atStart
           << ", \"film\": " << m.film << ", \"samples\": " << m.samples
           << ", \"hiders\": " << m.hiders << ", \"grids\": " << m.grids

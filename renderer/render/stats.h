@@ -66,6 +66,8 @@ struct FrameStats {
     MemoryStats memory;
     uint64_t shapesReused = 0;  // geometry requests given the previous frame's shapes
     AdaptiveStats adaptive;
+    // Per shader that gave any: the points dropped for a NaN or an infinity in Ci or Oi.
+    std::vector<std::pair<std::string, uint64_t>> nanPoints;
 };
 
 // A sequence as the command ran it: what it rendered, what it found done, what it cost.

@@ -1,5 +1,6 @@
 #include "renderer/shade/shadebatch.h"
 
+#include "renderer/shade/queries.h"
 #include "shading/surface.h"
 
 namespace penumbra {
@@ -40,6 +41,9 @@ void shadeBatch(ShadingPoints &g, const Attributes &attr, const ShadingSetup &se
     ctx.specular = setup.specular;
     ctx.spaces = setup.spaces;
     ctx.shaderLoopLimit = setup.shaderLoopLimit;
+    ctx.counts = setup.counts;
+    ShadingQueries queries(attr, setup.options);
+    ctx.queries = &queries;
     attr.surface->shade(b, ctx);
 
     // Output variables, in the film's layout: geometric ones in camera space, normals unit

@@ -8,6 +8,7 @@
 
 #include "renderer/film/channels.h"
 #include "renderer/scene/attributes.h"
+#include "renderer/scene/options.h"
 #include "renderer/shade/inputs.h"
 #include "shading/context.h"
 
@@ -26,6 +27,8 @@ struct ShadingSetup {
     SpecularConvention specular = SpecularConvention::PRMan;
     const ShadingSpaces *spaces = nullptr;  // the frame's named coordinate systems
     int shaderLoopLimit = 10000000;         // Option "limits" "shaderloop"
+    const PerThread<ShaderCounts> *counts = nullptr;
+    const Options *options = nullptr;  // what a shader's option() reads
 };
 
 // Shades the points with the attributes' surface (Ci, Oi) and fills `channels` with the

@@ -587,18 +587,31 @@ void kAmbient(Exec &x, const Instr &in) {
     forLanes(x, true, [&](int i) { setTriple(d, i, x.lights->ambient[size_t(i)]); });
 }
 
-template <typename F>
-void sumLights(Exec &x, const Instr &in, F f) {
+// Sums f over the lights at each active point; `prepare(i)` gives what f needs of the point
+// alone (its normal, its lobe), once for all its lights.
+// Lights whose __nondiffuse (diffuse()) or __nonspecular (the rest) is set at a point are
+// left out there.
+enum class Lobe { Diffuse, Specular };
+
+template <typename P, typename F>
+void sumLights(Exec &x, const Instr &in, Lobe lobe, P prepare, F f) {
     Arg d = x.arg(in.dst);
     if (!x.lights) return;
     ensureLights(x);
     const LightCache &c = *x.lights;
+    const auto &skip = lobe == Lobe::Diffuse ? c.nonDiffuse : c.nonSpecular;
+    const bool anySkip = std::any_of(skip.begin(), skip.end(), [](auto &s) { return !s.empty(); });
     const size_t n = size_t(x.n);
     forLanes(x, true, [&](int i) {
+        auto point = prepare(i);
         Color sum(0.0f);
         for (int k = 0; k < c.samples; ++k) {
+            if (anySkip) {
+                const auto &s = skip[size_t(c.lightOf[size_t(k)])];
+                if (!s.empty() && s[size_t(i)]) continue;
+            }
             size_t at = size_t(k) * n + size_t(i);
-            sum += f(i, c.Ln[at], c.Cl[at]);
+            sum += f(point, c.Ln[at], c.Cl[at]);
         }
         setTriple(d, i, sum);
     });
@@ -606,28 +619,46 @@ void sumLights(Exec &x, const Instr &in, F f) {
 
 void kDiffuse(Exec &x, const Instr &in) {
     Arg N = x.arg(in.args[0]);
-    sumLights(x, in, [&](int i, const Vec3 &Ln, const Color &Cl) {
-        float c = glm::dot(Ln, triple(N, i));
-        return c > 0 ? Cl * c : Color(0.0f);
-    });
+    sumLights(
+        x, in, Lobe::Diffuse, [&](int i) { return triple(N, i); },
+        [](const Vec3 &Nf, const Vec3 &Ln, const Color &Cl) {
+            float c = glm::dot(Ln, Nf);
+            return c > 0 ? Cl * c : Color(0.0f);
+        });
 }
 void kSpecular(Exec &x, const Instr &in) {
     Arg N = x.arg(in.args[0]), V = x.arg(in.args[1]), r = x.arg(in.args[2]);
     SpecularConvention conv = x.ctx ? x.ctx->specular : SpecularConvention::PRMan;
-    sumLights(x, in, [&](int i, const Vec3 &Ln, const Color &Cl) {
-        Vec3 Nf = triple(N, i);
-        if (glm::dot(Ln, Nf) <= 0) return Color(0.0f);
-        return Cl * specularLobe(Ln, Nf, triple(V, i), lobeExponent(r(0, i), conv));
-    });
+    struct Point {
+        Vec3 Nf, V;
+        float exponent;
+    };
+    sumLights(
+        x, in, Lobe::Specular,
+        [&](int i) {
+            return Point{triple(N, i), triple(V, i), lobeExponent(r(0, i), conv)};
+        },
+        [](const Point &p, const Vec3 &Ln, const Color &Cl) {
+            if (glm::dot(Ln, p.Nf) <= 0) return Color(0.0f);
+            return Cl * specularLobe(Ln, p.Nf, p.V, p.exponent);
+        });
 }
 void kPhong(Exec &x, const Instr &in) {
     Arg N = x.arg(in.args[0]), V = x.arg(in.args[1]), s = x.arg(in.args[2]);
-    sumLights(x, in, [&](int i, const Vec3 &Ln, const Color &Cl) {
-        Vec3 Nf = triple(N, i), Vv = triple(V, i);
-        Vec3 R = -Vv + 2 * glm::dot(Vv, Nf) * Nf;  // reflect(-V, N)
-        float c = glm::dot(R, Ln);
-        return c > 0 ? Cl * std::pow(c, s(0, i)) : Color(0.0f);
-    });
+    struct Point {
+        Vec3 R;
+        float exponent;
+    };
+    sumLights(
+        x, in, Lobe::Specular,
+        [&](int i) {
+            Vec3 Nf = triple(N, i), Vv = triple(V, i);
+            return Point{-Vv + 2 * glm::dot(Vv, Nf) * Nf, s(0, i)};  // reflect(-V, N)
+        },
+        [](const Point &p, const Vec3 &Ln, const Color &Cl) {
+            float c = glm::dot(p.R, Ln);
+            return c > 0 ? Cl * std::pow(c, p.exponent) : Color(0.0f);
+        });
 }
 void kSpecularBrdf(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), L = x.arg(in.args[0]), N = x.arg(in.args[1]), V = x.arg(in.args[2]),
@@ -817,7 +848,48 @@ void kMatch(Exec &x, const Instr &in) {
 }
 
 // ---- queries and message passing (what the renderer can answer) ----
-// rendererinfo answers "renderer" and "version"; the other queries and messages find nothing.
+// attribute("name", v) and option("name", v): the renderer's value, when it fits v (a string,
+// or as many floats as v holds: a float, a triple, a matrix, or an array's elements).
+bool rendererQuery(Exec &x, const Instr &in) {
+    std::vector<float> floats;
+    std::string text;
+    const std::string &name = x.str(in.args[0]);
+    bool have = in.text == "attribute" ? x.ctx->queries->attribute(name, floats, text)
+                                       : x.ctx->queries->option(name, floats, text);
+    const int out = in.args[1];
+    const Register &reg = x.program->regs[size_t(out)];
+    if (!have) return false;
+    if (reg.type.base == Base::String) {
+        if (!floats.empty()) return false;
+        x.strRef(out) = text;
+        return true;
+    }
+    if (int(floats.size()) != reg.slots) return false;
+    float *p = x.ptr(out);
+    const size_t stride = size_t(x.stride(out));
+    for (int s = 0; s < reg.slots; ++s)
+        std::fill(p + size_t(s) * stride, p + size_t(s + 1) * stride, floats[size_t(s)]);
+    return true;
+}
+
+// lightsource("name", v) in an illuminance body: the parameter of the light being summed, when
+// it has one of v's type; v is unchanged where it has none.
+bool lightsourceMessage(Exec &x, const Instr &in) {
+    const LightMessage *m = lightMessage(*x.lights, x.lightSample, x.str(in.args[0]));
+    const int out = in.args[1];
+    const Register &reg = x.program->regs[size_t(out)];
+    if (!m || reg.type.base == Base::String || m->components != reg.slots) return false;
+    Arg d = x.arg(out);
+    if (reg.slots == 1) d.cs = 0;
+    const size_t n = size_t(x.n);
+    forLanes(x, reg.varying, [&](int i) {
+        for (int c = 0; c < reg.slots; ++c) d.at(c, i) = m->values[size_t(c) * n + size_t(i)];
+    });
+    return true;
+}
+
+// rendererinfo answers "renderer" and "version"; attribute() and option() what the renderer
+// knows; lightsource() the light being summed; the other messages find nothing.
 void kQuery(Exec &x, const Instr &in) {
     bool found = false;
     if (in.text == "rendererinfo") {
@@ -826,6 +898,10 @@ void kQuery(Exec &x, const Instr &in) {
         const Base base = x.program->regs[size_t(out)].type.base;
         if (name == "renderer" && base == Base::String) x.strRef(out) = "Penumbra", found = true;
         if (name == "version" && base == Base::Float) x.ptr(out)[0] = 0.1f, found = true;
+    } else if (in.text == "lightsource" && x.lights) {
+        found = lightsourceMessage(x, in);
+    } else if ((in.text == "attribute" || in.text == "option") && x.ctx && x.ctx->queries) {
+        found = rendererQuery(x, in);
     }
     forLanes(x, x.varying(in.dst), [&](int i) { x.arg(in.dst).at(0, i) = float(found); });
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -138,6 +139,7 @@ class Compiler {
             Symbol sym{reg, regType(reg), &p, p.type.storage == Storage::Uniform, false, p.name};
             scopes_.back().vars[p.name] = sym;
             Parameter param{p.name, regType(reg), reg, p.output, {}};
+            prog_->regs[size_t(reg)].writtenOnEntry = p.init != nullptr;
             if (p.init) {
                 cur_ = &param.init;
                 if (p.init->kind == ExprKind::ArrayInit)
@@ -165,6 +167,7 @@ class Compiler {
         varyingCtx_ -= ctx;
         prog_->body.push_back(std::move(scope));
         removeDeadCode();
+        shareTemporaries();
         return prog_;
     }
 
@@ -804,6 +807,7 @@ class Compiler {
     static int fit(char c, const Type &t) {
         if (c == 'A')
             return t.isArray() && (t.base == Base::Float || t.element().isTriple()) ? 0 : -1;
+        if (c == 'a') return 0;  // a query's answer: any type, arrays too (option "Format")
         if (t.isArray()) return -1;
         switch (c) {
             case 'f':
@@ -978,7 +982,10 @@ class Compiler {
             throw CompileError(
                 e.kids[0]->pos,
                 "unknown colour space \"" + prog_->regs[size_t(args[0].reg)].strings[0] + "\"");
-        if (b.flags & NeedsDerivs) prog_->usesDerivatives = true;
+        if (b.flags & NeedsDerivs) {
+            prog_->usesDerivatives = true;
+            for (int r : regs) prog_->regs[size_t(r)].clearFirst = true;
+        }
         if (b.flags & NeedsLights) prog_->usesLights = true;
         if (b.flags & ReadsTextures) prog_->readsTextures = true;
         if (b.flags & SpaceName) prog_->usesSpaces = true;
@@ -1299,6 +1306,107 @@ class Compiler {
             kept.push_back(std::move(n));
         }
         nodes = std::move(kept);
+    }
+
+    // Visits every register a node list names, in program order: `at` numbers each operation,
+    // and each control node twice (where it begins, and where its body ends).
+    template <typename F>
+    static void forEachUse(std::vector<Node> &nodes, int &at, F &&f,
+                           std::vector<std::pair<int, int>> *repeats) {
+        for (Node &n : nodes) {
+            const int begin = at++;
+            if (n.kind == NodeKind::Op) {
+                f(n.op.dst, begin);
+                for (int &a : n.op.args) f(a, begin);
+                continue;
+            }
+            f(n.cond, begin);
+            for (int &a : n.args) f(a, begin);
+            forEachUse(n.a, at, f, repeats);
+            forEachUse(n.b, at, f, repeats);
+            forEachUse(n.c, at, f, repeats);
+            const int end = at++;
+            // A loop's condition and a light loop's cone are read on every pass.
+            f(n.cond, end);
+            for (int &a : n.args) f(a, end);
+            bool again = n.kind == NodeKind::Loop || n.kind == NodeKind::Illuminance ||
+                         n.kind == NodeKind::Illuminate || n.kind == NodeKind::Solar;
+            if (again && repeats) repeats->push_back({begin, end});
+        }
+    }
+
+    // Temporaries whose lifetimes do not overlap share one register of their type, so a batch's
+    // register file holds what is live at once, not one register per operation (a few kB per
+    // point for a long shader otherwise). Registers left with no use take no room.
+    void shareTemporaries() {
+        std::vector<Register> &regs = prog_->regs;
+        const int count = int(regs.size());
+        auto movable = [&](int r) {
+            const Register &g = regs[size_t(r)];
+            return g.name.empty() && !g.constant && g.init.empty() && g.type.base != Base::String;
+        };
+        std::vector<int> first(size_t(count), INT32_MAX), last(size_t(count), -1);
+        std::vector<char> used(size_t(count), 0);
+        std::vector<std::pair<int, int>> loops;
+        auto span = [&](int &r, int at) {
+            if (r < 0) return;
+            used[size_t(r)] = 1;
+            first[size_t(r)] = std::min(first[size_t(r)], at);
+            last[size_t(r)] = std::max(last[size_t(r)], at);
+        };
+        int at = 0;
+        for (Parameter &p : prog_->params) forEachUse(p.init, at, span, &loops);
+        forEachUse(prog_->body, at, span, &loops);
+        for (const GlobalBinding &g : prog_->globals) used[size_t(g.reg)] = 1;
+        for (const Parameter &p : prog_->params) used[size_t(p.reg)] = 1;
+        // A value live across a loop's boundary is live for the whole loop: the loop reads it
+        // again on its next pass.
+        for (bool changed = true; changed;) {
+            changed = false;
+            for (auto [b, e] : loops)
+                for (int r = 0; r < count; ++r) {
+                    int &f = first[size_t(r)], &l = last[size_t(r)];
+                    if (l < 0 || f > e || l < b || (f >= b && l <= e)) continue;
+                    if (f > b) f = b, changed = true;
+                    if (l < e) l = e, changed = true;
+                }
+        }
+        std::vector<int> order;
+        for (int r = 0; r < count; ++r)
+            if (used[size_t(r)] && movable(r)) order.push_back(r);
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return first[size_t(a)] < first[size_t(b)]; });
+        // Per register kept, the last position its current temporary is read at; a temporary
+        // takes a kept register of its type and storage that is free strictly before it starts
+        // (never the same operation: a kernel may read its arguments across points as it writes).
+        std::vector<int> target(static_cast<size_t>(count));
+        for (int r = 0; r < count; ++r) target[size_t(r)] = r;
+        std::vector<int> kept;
+        std::vector<int> busyUntil(size_t(count), -1);
+        for (int r : order) {
+            const Register &g = regs[size_t(r)];
+            int home = -1;
+            for (int k : kept) {
+                const Register &h = regs[size_t(k)];
+                if (busyUntil[size_t(k)] < first[size_t(r)] && h.type.base == g.type.base &&
+                    h.type.arraySize == g.type.arraySize && h.varying == g.varying) {
+                    home = k;
+                    break;
+                }
+            }
+            if (home < 0) kept.push_back(home = r);
+            target[size_t(r)] = home;
+            busyUntil[size_t(home)] = last[size_t(r)];
+            if (g.clearFirst) regs[size_t(home)].clearFirst = true;
+        }
+        for (int r = 0; r < count; ++r)
+            if (!used[size_t(r)] || target[size_t(r)] != r) regs[size_t(r)].slots = 0;
+        auto rename = [&](int &r, int) {
+            if (r >= 0) r = target[size_t(r)];
+        };
+        at = 0;
+        for (Parameter &p : prog_->params) forEachUse(p.init, at, rename, nullptr);
+        forEachUse(prog_->body, at, rename, nullptr);
     }
 
     void removeDeadCode() {

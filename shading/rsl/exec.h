@@ -69,6 +69,7 @@ struct Exec {
     long long loopLimit = 10000000;
     // Illuminance / illuminate state: the registers of L and Cl (-1 when not in the program).
     int regL = -1, regCl = -1;
+    int lightSample = -1;  // inside illuminance: the light sample its body runs for
     // Counts for --stats and the one-time warnings.
     uint64_t *nanCount = nullptr;
     std::vector<std::string> *warnings = nullptr;

@@ -168,7 +168,9 @@ void prepare(Exec &x, const Program &program, int n) {
         x.offset[r] = total;
         total += size_t(reg.slots) * (reg.varying ? size_t(n) : 1);
     }
-    x.arena.assign(total, 0.0f);
+    // Temporaries are written before they are read, under the same mask: only variables (and
+    // what derivatives read across points) start from zero, not the whole register file.
+    if (x.arena.size() < total) x.arena.resize(total);
     x.strings.resize(count);
     for (size_t r = 0; r < count; ++r) {
         const Register &reg = program.regs[r];
@@ -177,14 +179,17 @@ void prepare(Exec &x, const Program &program, int n) {
             x.strings[r].resize(size_t(std::max(1, reg.type.arraySize)));
             continue;
         }
-        if (reg.init.empty()) continue;
         float *p = x.arena.data() + x.offset[r];
-        if (!reg.varying) {
-            std::copy(reg.init.begin(), reg.init.end(), p);
+        if (reg.init.empty()) {
+            if ((!reg.name.empty() && !reg.writtenOnEntry) || reg.clearFirst)
+                std::fill(p, p + size_t(reg.slots) * (reg.varying ? size_t(n) : 1), 0.0f);
             continue;
         }
-        for (int s = 0; s < reg.slots && s < int(reg.init.size()); ++s)
-            std::fill(p + size_t(s) * n, p + size_t(s + 1) * n, reg.init[size_t(s)]);
+        const size_t stride = reg.varying ? size_t(n) : 1;
+        for (int s = 0; s < reg.slots; ++s) {
+            float v = size_t(s) < reg.init.size() ? reg.init[size_t(s)] : 0.0f;
+            std::fill(p + size_t(s) * stride, p + size_t(s + 1) * stride, v);
+        }
     }
     x.mask.setAll(n);
     x.broken.assign(size_t(program.loopLevels + 1), Mask{});

@@ -25,6 +25,17 @@ void ensureLights(Exec &x) {
     c.lightOf.clear();
     size_t at = 0;
     const auto &lights = x.ctx->lights.lights;
+    c.messages.assign(lights.size(), {});
+    c.nonDiffuse.assign(lights.size(), {});
+    c.nonSpecular.assign(lights.size(), {});
+    // Where a light's __nondiffuse or __nonspecular flag is set, per point.
+    auto flags = [&](size_t l, const char *name, std::vector<uint8_t> &out) {
+        for (const LightMessage &m : c.messages[l])
+            if (m.name == name && m.components == 1) {
+                out.resize(n);
+                for (size_t i = 0; i < n; ++i) out[i] = m.values[i] != 0;
+            }
+    };
     for (size_t l = 0; l < lights.size(); ++l) {
         const LightShader *light = lights[l];
         const int samples = std::max(1, light->sampleCount(b));
@@ -36,11 +47,21 @@ void ensureLights(Exec &x) {
             continue;
         }
         light->illuminate(b, *x.ctx, c.L.data() + at, c.Cl.data() + at);
+        light->messages(int(n), c.messages[l]);
+        flags(l, "__nondiffuse", c.nonDiffuse[l]);
+        flags(l, "__nonspecular", c.nonSpecular[l]);
         for (int k = 0; k < samples; ++k) c.lightOf.push_back(int(l));
         at += n * size_t(samples);
     }
     c.Ln.resize(c.L.size());
     for (size_t k = 0; k < c.L.size(); ++k) c.Ln[k] = safeNormalize(c.L[k]);
+}
+
+const LightMessage *lightMessage(const LightCache &c, int k, const std::string &name) {
+    if (k < 0 || size_t(k) >= c.lightOf.size()) return nullptr;
+    for (const LightMessage &m : c.messages[size_t(c.lightOf[size_t(k)])])
+        if (m.name == name) return &m;
+    return nullptr;
 }
 
 bool categoryMatches(const std::string &filter, const std::string &category) {
@@ -102,8 +123,10 @@ void illuminance(Exec &x, const Node &node,
             setTriple(Cl, i, Vec3(col.x, col.y, col.z));
         });
         coneMask(x, entry, node.args[2], node.args[3], false);
+        x.lightSample = k;
         if (x.mask.count > 0) body(node.a);
     }
+    x.lightSample = -1;
     x.mask = entry;
 }
 

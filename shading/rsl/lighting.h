@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "shading/light.h"
 #include "shading/rsl/exec.h"
 
 namespace penumbra::rsl {
@@ -22,7 +23,15 @@ struct LightCache {
     std::vector<Color> ambientCl;
     std::vector<int> lightOf;  // per sample: the light's index in the context's list
     int samples = 0;
+    // Per light of the context's list: its parameters' values (lightsource()), and the points
+    // where its __nondiffuse or __nonspecular is set (empty: none), which diffuse() and
+    // specular() skip as PRMan's do.
+    std::vector<std::vector<LightMessage>> messages;
+    std::vector<std::vector<uint8_t>> nonDiffuse, nonSpecular;
 };
+
+// The value of message `name` from light sample k's light at point i, or null.
+const LightMessage *lightMessage(const LightCache &c, int k, const std::string &name);
 
 void ensureLights(Exec &x);
 

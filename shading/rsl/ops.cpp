@@ -7,6 +7,20 @@ namespace penumbra::rsl::ops {
 
 namespace {
 
+// One component of every point, unmasked: contiguous loops the compiler vectorises, one per
+// combination of varying and uniform operands (the common case of a whole batch).
+template <typename F>
+inline void binaryRow(float *d, const float *a, bool av, const float *b, bool bv, int n, F f) {
+    if (av && bv)
+        for (int i = 0; i < n; ++i) d[i] = f(a[i], b[i]);
+    else if (av)
+        for (int i = 0, bu = 0; i < n; ++i) d[i] = f(a[i], b[bu]);
+    else if (bv)
+        for (int i = 0, au = 0; i < n; ++i) d[i] = f(a[au], b[i]);
+    else
+        std::fill(d, d + n, f(a[0], b[0]));
+}
+
 // dst = f(a, b) over every slot of dst.
 template <typename F>
 inline void binary(Exec &x, const Instr &in, F f) {
@@ -14,6 +28,11 @@ inline void binary(Exec &x, const Instr &in, F f) {
     const bool v = x.varying(in.dst);
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), b = x.arg(in.args[1]);
     if (slots == 1) d.cs = a.cs = b.cs = 0;
+    if (v && x.mask.all) {
+        for (int c = 0; c < slots; ++c)
+            binaryRow(d.p + c * d.cs, a.p + c * a.cs, a.is != 0, b.p + c * b.cs, b.is != 0, x.n, f);
+        return;
+    }
     for (int c = 0; c < slots; ++c)
         forLanes(x, v, [&](int i) { d.at(c, i) = f(a(c, i), b(c, i)); });
 }
@@ -23,6 +42,14 @@ inline void unary(Exec &x, const Instr &in, F f) {
     const int slots = x.slots(in.dst);
     const bool v = x.varying(in.dst);
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]);
+    if (v && x.mask.all && a.is != 0) {
+        for (int c = 0; c < slots; ++c) {
+            float *dc = d.p + c * d.cs;
+            const float *ac = a.p + c * a.cs;
+            for (int i = 0; i < x.n; ++i) dc[i] = f(ac[i]);
+        }
+        return;
+    }
     for (int c = 0; c < slots; ++c) forLanes(x, v, [&](int i) { d.at(c, i) = f(a(c, i)); });
 }
 

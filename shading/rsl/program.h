@@ -22,11 +22,15 @@ using Kernel = void (*)(Exec &, const Instr &);
 struct Register {
     Type type;  // storage resolved to Uniform or Varying
     bool varying = false;
-    int slots = 1;                     // floats per point (components x array length)
+    int slots = 1;  // floats per point (components x array length); 0: unused, takes no room
     bool constant = false;             // a compile-time constant: `init` is its value
     std::vector<float> init;           // the initial value (constants, parameter defaults)
     std::vector<std::string> strings;  // string registers: their values (arrays: one each)
     std::string name;                  // variables and parameters; empty for temporaries
+    // Read where it may not have been written (a derivative's neighbours): zeroed before a run,
+    // as named variables are, so an image never depends on what a thread's last batch left.
+    bool clearFirst = false;
+    bool writtenOnEntry = false;  // a parameter with a default: given or computed before the body
 };
 
 struct Instr {

@@ -338,17 +338,18 @@ class RslSurface : public SurfaceShader, RslShaderBase {
         RunScratch &s = run(*prog, b, ctx, b.worldFromObject, b.worldFromObject, true);
         Exec &x = s.exec;
         int ci = prog->findGlobal("Ci"), oi = prog->findGlobal("Oi");
-        bool dropped = false;
+        uint64_t dropped = 0;
         for (int i = 0; i < b.size; ++i) {
             Color C = ci >= 0 ? colorAt(x, ci, i) : Color(0.0f);
             Color O = oi >= 0 ? colorAt(x, oi, i) : b.Os[i];
             // A NaN or Inf never reaches a pixel: the point is dropped (transparent, black).
             if (!std::isfinite(C.x + C.y + C.z + O.x + O.y + O.z)) {
                 C = O = Color(0.0f);
-                dropped = true;
+                ++dropped;
             }
             b.Ci[i] = C, b.Oi[i] = O;
         }
+        if (dropped && ctx.counts) ctx.counts->local().nanPoints[prog->name] += dropped;
         if (dropped && diagnostics_)
             diagnostics_->warningOnce("rsl-nan:" + prog->name, where_,
                                       "shader \"" + prog->name + "\" (" + source_->path() +
@@ -393,11 +394,38 @@ class RslLight : public LightShader, RslShaderBase {
         RunScratch &s = run(*program_, b, ctx, &worldFromLight_, &worldFromLight_, false);
         Exec &x = s.exec;
         int lr = program_->findGlobal("L"), cr = program_->findGlobal("Cl");
+        if (cr < 0) {
+            std::fill(L, L + b.size, Vec3(0.0f));
+            std::fill(Cl, Cl + b.size, Color(0.0f));
+            return;
+        }
+        // An ambient light names no L.
+        const Arg c = x.arg(cr), l = lr >= 0 ? x.arg(lr) : Arg{};
         for (int i = 0; i < b.size; ++i) {
-            Vec3 l = lr >= 0 ? -Vec3(colorAt(x, lr, i)) : Vec3(0.0f);
-            Color c = cr >= 0 ? colorAt(x, cr, i) : Color(0.0f);
-            if (!std::isfinite(c.x + c.y + c.z + l.x + l.y + l.z)) c = Color(0.0f), l = Vec3(0.0f);
-            L[i] = l, Cl[i] = c;
+            Vec3 li = lr >= 0 ? -triple(l, i) : Vec3(0.0f);
+            Color ci = triple(c, i);
+            // A light's NaN or infinity must not reach a surface: the point gets no light.
+            if (!std::isfinite(ci.x + ci.y + ci.z + li.x + li.y + li.z))
+                ci = Color(0.0f), li = Vec3(0.0f);
+            L[i] = li, Cl[i] = ci;
+        }
+    }
+
+    // Every parameter but strings and arrays, as its last run on this thread left it.
+    void messages(int n, std::vector<LightMessage> &out) const override {
+        Exec &x = scratch_.local().exec;
+        out.clear();
+        if (x.program != program_.get() || x.n != n) return;
+        for (const Parameter &p : program_->params) {
+            if (p.type.base == Base::String || p.type.isArray()) continue;
+            LightMessage m;
+            m.name = p.name;
+            m.components = p.type.slots();
+            m.values.resize(size_t(m.components) * size_t(n));
+            Arg a = x.arg(p.reg);
+            for (int c = 0; c < m.components; ++c)
+                for (int i = 0; i < n; ++i) m.values[size_t(c) * size_t(n) + size_t(i)] = a(c, i);
+            out.push_back(std::move(m));
         }
     }
 
