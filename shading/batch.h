@@ -49,8 +49,9 @@ struct ShadingBatch {
     const float *coneWidth = nullptr, *coneSpread = nullptr;
     // Outputs.
     Color *Ci = nullptr, *Oi = nullptr;
-    // The points as a grid of (gridNu + 1) x (gridNv + 1), row by row (REYES), so that shaders
-    // take derivatives from neighbours; 0 for ray hits.
+    // The points as grids of (gridNu + 1) x (gridNv + 1), row by row, one after another, so that
+    // shaders take derivatives from neighbours: a REYES grid is one; ray hits whose shader takes
+    // derivatives come as 2 x 2 stencils (gridNu = gridNv = 1), the hit first; 0: no neighbours.
     int gridNu = 0, gridNv = 0;
     // Object space at the shading time (null: world space).
     const Mat4 *worldFromObject = nullptr;

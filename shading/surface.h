@@ -17,6 +17,9 @@ class SurfaceShader {
     virtual void shade(ShadingBatch &batch, const ShadingContext &ctx) const = 0;
     // Whether it reads textures by s and t, so its points need their footprints (dsdx ...).
     virtual bool readsTextures() const { return false; }
+    // Whether it takes derivatives (Du, Dv, area, calculatenormal, filter widths), so that ray
+    // hits are shaded with a stencil of neighbours (see ShadingBatch::gridNu).
+    virtual bool takesDerivatives() const { return false; }
 };
 
 // Built-in surfaces by name; nullptr when the name is not built in (caller falls back).

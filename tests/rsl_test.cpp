@@ -293,6 +293,15 @@ TEST_CASE("Hostile shader sources end in FILE:LINE errors, not crashes", "[rsl]"
     CHECK_THAT(compileError("surface t() { float a[2000000000]; Ci = a[0]; }"),
                Catch::Contains("test.sl:1:23: error: an array longer than 4096 elements"));
     Scratch scratch("rsl-hostile");
+    // The shader fuzzer's first finding: libmcpp compares this name against a shorter macro's
+    // with memcmp over the name's length (see renderer/cli/sanitizerhooks.h).
+    std::ofstream(scratch.path("longname.sl")) << "s" << std::string(53, 'P') << "urface\n";
+    try {
+        rsl::ShaderLibrary().load(scratch.path("longname.sl"));
+        FAIL("no error");
+    } catch (const rsl::CompileError &e) {
+        CHECK_THAT(e.what(), Catch::Contains("longname.sl:1:"));
+    }
     std::string line = "surface t() { Ci = 1";
     for (int k = 0; k < 20000; ++k) line += " + 1 \\\n";
     std::ofstream(scratch.path("long.h")) << line << "; }\n";
@@ -303,6 +312,27 @@ TEST_CASE("Hostile shader sources end in FILE:LINE errors, not crashes", "[rsl]"
         FAIL("no error");
     } catch (const rsl::CompileError &e) {
         CHECK_THAT(e.what(), Catch::Contains("long.h:1:1: error: a line longer than"));
+    }
+}
+
+TEST_CASE("RSL library functions take any float: huge, infinite and NaN arguments", "[rsl]") {
+    // The shader fuzzer's second finding: noise of 3e9 converted its cell to int (undefined);
+    // a NaN spline parameter or array index did the same, and then indexed out of range.
+    TestGrid grid(4, 4);
+    shade(
+        "surface t() {\n  float big = 1e30 * 1e30;\n  float nan = big - big;\n"
+        "  float a[3] = {1, 2, 3};\n"
+        "  float n = noise(point(1e30 * u, -3e9, nan)), p = pnoise(3e9 * v, 7);\n"
+        "  float s = spline(nan, 0, 1, 2, 3) + spline(big, 0, 1, 2, 3);\n"
+        "  float c = cellnoise(3e9 * v);\n"
+        "  Ci = color(n + p, s, a[big] + a[nan] + a[-big] + c);\n}\n",
+        grid);
+    for (const Color &c : grid.Ci) {
+        CHECK(c.x >= 0);
+        CHECK(c.x <= 2);
+        CHECK(std::isfinite(c.y));
+        CHECK(c.z >= 5);  // a[2] + a[0] + a[0], and cellnoise in [0, 1)
+        CHECK(c.z < 6);
     }
 }
 
@@ -515,4 +545,50 @@ TEST_CASE("A shader's NaN and Inf points are dropped and counted per shader", "[
     for (int x = 0; x < 8; ++x) CHECK(std::isfinite(r.film->pixel(x, 4)[0]));
     CHECK(r.film->pixel(7, 4)[0] == Approx(1.0f));  // s >= 0.5 shades as written
     CHECK_THAT(statsJson({r.stats}), Catch::Contains("\"nan_points_dropped\""));
+}
+
+TEST_CASE(
+    "RSL derivatives on ray hits come from a stencil of neighbours: the same image in both "
+    "hiders",
+    "[rsl]") {
+    Scratch scratch("rsl-derivatives");
+    std::ofstream(scratch.path("derivs.sl"))
+        << "surface derivs() {\n  normal n = normalize(calculatenormal(P));\n"
+           "  Oi = 1;\n  Ci = color(Du(u), Dv(v), abs(n . normalize(Ng)));\n}\n";
+    std::ofstream(scratch.path("bands.sl"))
+        << "surface bands(float frequency = 3;) {\n"
+           "  float w = filterstep(0, sin(s * frequency * 2 * PI));\n"
+           "  Oi = 1;\n  Ci = mix(color(0.1), color(0.9, 0.5, 0.2), w);\n}\n";
+    std::string header = "Option \"searchpath\" \"string shader\" [\"" + scratch.dir.string() +
+                         "\"]\nFormat 64 64 1\nProjection \"perspective\" \"fov\" [40]\n"
+                         "PixelSamples 4 4\nWorldBegin\n";
+    // A curved patch, tilted, so that the parameters and the normal change across it.
+    std::string patch =
+        "Translate 0 0 4\nRotate 30 1 0 0\n"
+        "Patch \"bicubic\" \"P\" [-1 -1 0  -0.3 -1 0.4  0.3 -1 0.4  1 -1 0\n"
+        "  -1 -0.3 0.3  -0.3 -0.3 0.7  0.3 -0.3 0.7  1 -0.3 0.3\n"
+        "  -1 0.3 0.3  -0.3 0.3 0.7  0.3 0.3 0.7  1 0.3 0.3\n"
+        "  -1 1 0  -0.3 1 0.4  0.3 1 0.4  1 1 0]\nWorldEnd\n";
+    for (HiderKind hider : {HiderKind::Hidden, HiderKind::RayTrace}) {
+        INFO((hider == HiderKind::RayTrace ? "raytrace" : "hidden"));
+        auto r = renderRib(header + "Surface \"derivs\"\n" + patch, 2, 0, hider);
+        const float *c = r.film->pixel(32, 32);
+        CHECK(c[0] == Approx(1.0f).epsilon(0.01));  // Du(u)
+        CHECK(c[1] == Approx(1.0f).epsilon(0.01));  // Dv(v)
+        CHECK(c[2] == Approx(1.0f).epsilon(0.01));  // calculatenormal(P) is along Ng
+    }
+    // Smooth shading, so that REYES's vertices and the ray tracer's hits see the same bands.
+    const std::string bands = "ShadingInterpolation \"smooth\"\nSurface \"bands\"\n" + patch;
+    auto reyes = renderRib(header + bands, 2, 0, HiderKind::Hidden);
+    auto traced = renderRib(header + bands, 2, 0, HiderKind::RayTrace);
+    double sum = 0, count = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double d = reyes.film->pixel(x, y)[c] - traced.film->pixel(x, y)[c];
+                sum += d * d, count += 1;
+            }
+    // Within the two hiders' sampling differences (shading at vertices against at hits).
+    INFO("RMS " << std::sqrt(sum / count));
+    CHECK(std::sqrt(sum / count) < 0.02);
 }

@@ -69,6 +69,52 @@ void rayFootprints(const Primitive &prim, ShadingPoints &pts) {
     }
 }
 
+// Each hit as a 2 x 2 stencil for a shader that takes derivatives: the hit, then neighbours a
+// ray footprint away along u, along v and along both, on the exact surface, moved with the hit
+// where it lies on a tessellation. Steps turn inward at a patch's far edge, so the neighbours
+// stay on it (the derivatives divide by the signed step). Every neighbour serves the hit's
+// camera sample, so its light and ray samples are the hit's.
+ShadingPoints stencilOf(const Primitive &prim, const ShadingPoints &hits, const float *times) {
+    const int m = hits.size;
+    std::vector<Vec2> uv(4 * size_t(m));
+    std::vector<float> t(4 * size_t(m));
+    for (int j = 0; j < m; ++j) {
+        auto step = [&](const Vec3 &dP, float at) {
+            float len = glm::length(dP);
+            float h = len > 0 ? hits.coneWidth[size_t(j)] / len : 1e-3f;
+            h = std::clamp(std::isfinite(h) ? h : 1e-3f, 1e-5f, 0.25f);
+            return at + h <= 1 ? h : -h;
+        };
+        float du = step(hits.dPdu[size_t(j)], hits.u[size_t(j)]);
+        float dv = step(hits.dPdv[size_t(j)], hits.v[size_t(j)]);
+        Vec2 base(hits.u[size_t(j)], hits.v[size_t(j)]);
+        uv[4 * size_t(j)] = base;
+        uv[4 * size_t(j) + 1] = base + Vec2(du, 0);
+        uv[4 * size_t(j) + 2] = base + Vec2(0, dv);
+        uv[4 * size_t(j) + 3] = base + Vec2(du, dv);
+        for (int k = 0; k < 4; ++k) t[4 * size_t(j) + size_t(k)] = times[j];
+    }
+    ShadingPoints st;
+    evaluateShadingInputs(prim, 4 * m, uv.data(), t.data(), times[0], st);
+    st.sampleIndex.resize(st.size), st.sampleSeed.resize(st.size);
+    st.coneWidth.resize(st.size), st.coneSpread.resize(st.size);
+    st.pixelSamples = hits.pixelSamples;
+    for (int j = 0; j < m; ++j) {
+        const Vec3 shift = hits.P[size_t(j)] - st.P[4 * size_t(j)];
+        const Vec3 origin = hits.P[size_t(j)] - hits.I[size_t(j)];
+        for (size_t i = 4 * size_t(j); i < 4 * size_t(j) + 4; ++i) {
+            st.P[i] += shift;
+            st.I[i] = st.P[i] - origin;
+            st.sampleIndex[i] = hits.sampleIndex[size_t(j)];
+            st.sampleSeed[i] = hits.sampleSeed[size_t(j)];
+            st.coneWidth[i] = hits.coneWidth[size_t(j)];
+            st.coneSpread[i] = hits.coneSpread[size_t(j)];
+        }
+    }
+    st.gridNu = st.gridNv = 1;
+    return st;
+}
+
 // The start of a ray leaving a surface: a grid vertex (on the exact surface) lifted off it by
 // twice what the tessellation may stray, along Ng to the side the ray leaves toward.
 Vec3 rayStart(const RayScene &scene, const Vec3 &origin, const Vec3 &dir, const RayOrigin &from) {
@@ -157,25 +203,32 @@ void RayTracer::follow(int n, const Path *paths, int depth, PathResults &out) co
                 pts.coneWidth[j] = p.width + p.spread * h.t;
                 pts.coneSpread[j] = p.spread;
             }
+            // Hit j is point j * stride of what is shaded (stride 4: with its stencil).
+            int stride = 1;
+            if (attr.surface->takesDerivatives()) {
+                pts = stencilOf(prim, pts, times.data());
+                stride = 4;
+            }
             if (attr.surface->readsTextures()) rayFootprints(prim, pts);
             shadeBatch(pts, attr, setup, depth, batchValues);
             counts_.local().shaded += uint64_t(m);
             for (int j = 0; j < m; ++j) {
                 int k = order[g0 + j], path = active[k];
+                const size_t at = size_t(j) * size_t(stride);
                 const RayHit &h = hits[k];
                 // One-sided surfaces seen from behind let the ray through.
-                bool away = attr.sides == 1 && glm::dot(pts.Ng[j], pts.I[j]) > 0;
+                bool away = attr.sides == 1 && glm::dot(pts.Ng[at], pts.I[at]) > 0;
                 if (!away) {
                     if (!out.hit[path]) out.depth[path] = h.t * paths[path].depthPerT;
                     out.hit[path] = 1;
-                    composite[path].add(pts.Ci[j], pts.Oi[j], attr.matte,
-                                        batchValues.data() + size_t(j) * channels, channels,
+                    composite[path].add(pts.Ci[at], pts.Oi[at], attr.matte,
+                                        batchValues.data() + at * channels, channels,
                                         out.values.data() + size_t(path) * channels);
                 }
-                bool opaque = !away && (pts.Oi[j] == Color(1.0f) || composite[path].opaque());
-                if (!away && pts.Oi[j] == Color(1.0f)) out.opaqueT[path] = h.t;
+                bool opaque = !away && (pts.Oi[at] == Color(1.0f) || composite[path].opaque());
+                if (!away && pts.Oi[at] == Color(1.0f)) out.opaqueT[path] = h.t;
                 if (!opaque) {
-                    tmin[path] = h.t + scene_.offset(pts.P[j]);
+                    tmin[path] = h.t + scene_.offset(pts.P[at]);
                     next.push_back(path);
                 }
             }

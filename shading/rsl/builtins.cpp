@@ -116,7 +116,7 @@ void minMax(Exec &x, const Instr &in) {
 inline float gridDelta(Exec &x, const Arg &a, int k, int i, int dir) {
     if (x.gridNu <= 0 || a.is == 0) return 0;
     const int row = x.gridNu + 1;
-    const int iu = i % row, iv = i / row;
+    const int iu = i % row, iv = (i / row) % (x.gridNv + 1);  // within its grid
     if (dir == 0) return iu < x.gridNu ? a(k, i + 1) - a(k, i) : a(k, i) - a(k, i - 1);
     if (x.gridNv == 0) return 0;
     return iv < x.gridNv ? a(k, i + row) - a(k, i) : a(k, i) - a(k, i - row);
@@ -210,7 +210,7 @@ void kComp(Exec &x, const Instr &in) {
 void kCompIndex(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), ix = x.arg(in.args[1]);
     forLanes(x, x.varying(in.dst),
-             [&](int i) { d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, 2), i); });
+             [&](int i) { d.at(0, i) = a(std::clamp(toInt(ix(0, i)), 0, 2), i); });
 }
 template <int C>
 void kSetComp(Exec &x, const Instr &in) {
@@ -220,19 +220,19 @@ void kSetComp(Exec &x, const Instr &in) {
 void kSetCompIndex(Exec &x, const Instr &in) {
     Arg d = x.arg(in.args[0]), ix = x.arg(in.args[1]), v = x.arg(in.args[2]);
     forLanes(x, x.varying(in.args[0]),
-             [&](int i) { d.at(std::clamp(int(ix(0, i)), 0, 2), i) = v(0, i); });
+             [&](int i) { d.at(std::clamp(toInt(ix(0, i)), 0, 2), i) = v(0, i); });
 }
 void kMatComp(Exec &x, const Instr &in) {
     Arg d = x.arg(in.dst), m = x.arg(in.args[0]), r = x.arg(in.args[1]), c = x.arg(in.args[2]);
     forLanes(x, x.varying(in.dst), [&](int i) {
-        int k = std::clamp(int(r(0, i)), 0, 3) * 4 + std::clamp(int(c(0, i)), 0, 3);
+        int k = std::clamp(toInt(r(0, i)), 0, 3) * 4 + std::clamp(toInt(c(0, i)), 0, 3);
         d.at(0, i) = m(k, i);
     });
 }
 void kMatSetComp(Exec &x, const Instr &in) {
     Arg m = x.arg(in.args[0]), r = x.arg(in.args[1]), c = x.arg(in.args[2]), v = x.arg(in.args[3]);
     forLanes(x, x.varying(in.args[0]), [&](int i) {
-        int k = std::clamp(int(r(0, i)), 0, 3) * 4 + std::clamp(int(c(0, i)), 0, 3);
+        int k = std::clamp(toInt(r(0, i)), 0, 3) * 4 + std::clamp(toInt(c(0, i)), 0, 3);
         m.at(k, i) = v(0, i);
     });
 }
@@ -414,7 +414,7 @@ void kTransform(Exec &x, const Instr &in) {
 // ---- colours ----
 Vec3 hsvToRgb(Vec3 c) {
     float h = (c.x - std::floor(c.x)) * 6, s = c.y, v = c.z;
-    int i = int(h) % 6;
+    int i = toInt(h) % 6;
     float f = h - std::floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
     switch (i) {
         case 0:
@@ -553,7 +553,7 @@ void kNoise(Exec &x, const Instr &in) {
         for (int a = 0; a < count; ++a)
             for (int j = 0; j < comps[a] && k < 4; ++j, ++k) {
                 pt[k] = args[a](j, i);
-                if (Kind == 1) per[k] = std::max(0, int(std::round(periods[a](j, i))));
+                if (Kind == 1) per[k] = std::max(0, toInt(std::round(periods[a](j, i))));
             }
         for (int c = 0; c < outComps; ++c) {
             uint32_t seed = uint32_t(c) * 7919u;
@@ -696,7 +696,7 @@ TextureOptions textureOptions(Exec &x, const Instr &in) {
         else if (name == "bias")
             o.bias = v;
         else if (name == "__channel")
-            o.channel = int(v);
+            o.channel = toInt(v);
     }
     // The texture service reads from a map's first channel.
     if (o.channel != 0 && x.warnings)
@@ -771,7 +771,7 @@ void kShadow(Exec &x, const Instr &in) {
     SourceLocation where{in.pos.file, in.pos.line};
     auto map = x.ctx->textures.shadowMap(x.str(in.args[0]), where);
     ShadowLookup lookup;
-    lookup.samples = std::clamp(int(o.samples), 1, 4096);
+    lookup.samples = std::clamp(toInt(o.samples), 1, 4096);
     lookup.blur = o.blur;
     lookup.width = o.swidth;
     lookup.bias = o.bias;
@@ -817,7 +817,7 @@ std::string formatValues(Exec &x, const Instr &in, size_t first, int lane) {
         for (int c = 0; c < comps; ++c) {
             if (c) out += ' ';
             if (conv == 'd' || conv == 'i')
-                std::snprintf(buf, sizeof buf, fmt.c_str(), int(a(c, li)));
+                std::snprintf(buf, sizeof buf, fmt.c_str(), toInt(a(c, li)));
             else
                 std::snprintf(buf, sizeof buf, (spec.size() > 1 ? fmt : std::string("%g")).c_str(),
                               a(c, li));
@@ -966,7 +966,7 @@ void kOcclusion(Exec &x, const Instr &in) {
         return;
     }
     // Cosine-weighted directions about N, stratified and hashed from the point.
-    const int samples = std::clamp(int(S(0, 0)), 1, 1024);  // (the first point's count)
+    const int samples = std::clamp(toInt(S(0, 0)), 1, 1024);  // (the first point's count)
     std::vector<ShadowRay> rays;
     std::vector<int> lane;
     forLanes(x, true, [&](int i) {
@@ -1028,15 +1028,15 @@ float evalSpline(const SplineBasis &b, float u, const std::vector<float> &cv) {
     if (b.step == 1 && b.m[0] == 0 && b.m[9] == -1) {  // linear: interior knots
         int segs = n - 3;
         if (segs < 1) return n > 1 ? cv[1] : cv.empty() ? 0 : cv[0];
-        float t = std::clamp(u, 0.0f, 1.0f) * float(segs);
-        int s = std::min(int(t), segs - 1);
+        float t = std::clamp(u == u ? u : 0.0f, 0.0f, 1.0f) * float(segs);
+        int s = std::clamp(toInt(t), 0, segs - 1);
         t -= float(s);
         return cv[size_t(s + 1)] * (1 - t) + cv[size_t(s + 2)] * t;
     }
     int segs = (n - 4) / b.step + 1;
     if (n < 4 || segs < 1) return cv.empty() ? 0 : cv[0];
-    float t = std::clamp(u, 0.0f, 1.0f) * float(segs);
-    int s = std::min(int(t), segs - 1);
+    float t = std::clamp(u == u ? u : 0.0f, 0.0f, 1.0f) * float(segs);
+    int s = std::clamp(toInt(t), 0, segs - 1);
     t -= float(s);
     const float T[4] = {t * t * t, t * t, t, 1};
     float r = 0;

@@ -88,6 +88,15 @@ struct Exec {
     std::string &strRef(int r, int e = 0) { return strings[size_t(r)][size_t(e)]; }
 };
 
+// A shader's float as an int, defined for every value (converting one out of int's range is
+// undefined behaviour): NaN is 0, the rest saturate.
+inline int toInt(float v) {
+    if (!(v == v)) return 0;
+    if (v >= 2147483648.0f) return 2147483647;
+    if (v <= -2147483648.0f) return -2147483647 - 1;
+    return int(v);
+}
+
 // Runs f(i) for every active point when `varyingDst`, else once for point 0.
 template <typename F>
 inline void forLanes(const Exec &x, bool varyingDst, F &&f) {

@@ -186,7 +186,7 @@ void indexGet(Exec &x, const Instr &in) {
     const int comps = x.comps(in.dst), length = in.imm;
     Arg d = x.arg(in.dst), ix = x.arg(in.args[1]);
     forLanes(x, x.varying(in.dst), [&](int i) {
-        int e = std::clamp(int(ix(0, i)), 0, length - 1);
+        int e = std::clamp(toInt(ix(0, i)), 0, length - 1);
         Arg a = x.arg(in.args[0], e);
         for (int c = 0; c < comps; ++c) d.at(c, i) = a(c, i);
     });
@@ -197,7 +197,7 @@ void indexSet(Exec &x, const Instr &in) {
     Arg ix = x.arg(in.args[0]), v = x.arg(in.args[1]);
     if (x.slots(in.args[1]) == 1) v.cs = 0;
     forLanes(x, x.varying(in.dst), [&](int i) {
-        int e = std::clamp(int(ix(0, i)), 0, length - 1);
+        int e = std::clamp(toInt(ix(0, i)), 0, length - 1);
         Arg d = x.arg(in.dst, e);
         for (int c = 0; c < comps; ++c) d.at(c, i) = v(c, i);
     });
@@ -207,23 +207,23 @@ void componentGet(Exec &x, const Instr &in) {
     const int comps = x.comps(in.args[0]);
     Arg d = x.arg(in.dst), a = x.arg(in.args[0]), ix = x.arg(in.args[1]);
     forLanes(x, x.varying(in.dst),
-             [&](int i) { d.at(0, i) = a(std::clamp(int(ix(0, i)), 0, comps - 1), i); });
+             [&](int i) { d.at(0, i) = a(std::clamp(toInt(ix(0, i)), 0, comps - 1), i); });
 }
 
 void componentSet(Exec &x, const Instr &in) {
     const int comps = x.comps(in.dst);
     Arg d = x.arg(in.dst), ix = x.arg(in.args[0]), v = x.arg(in.args[1]);
     forLanes(x, x.varying(in.dst),
-             [&](int i) { d.at(std::clamp(int(ix(0, i)), 0, comps - 1), i) = v(0, i); });
+             [&](int i) { d.at(std::clamp(toInt(ix(0, i)), 0, comps - 1), i) = v(0, i); });
 }
 
 void stringIndexGet(Exec &x, const Instr &in) {
-    int e = std::clamp(int(x.ptr(in.args[1])[0]), 0, in.imm - 1);
+    int e = std::clamp(toInt(x.ptr(in.args[1])[0]), 0, in.imm - 1);
     x.strRef(in.dst) = x.str(in.args[0], e);
 }
 
 void stringIndexSet(Exec &x, const Instr &in) {
-    int e = std::clamp(int(x.ptr(in.args[0])[0]), 0, in.imm - 1);
+    int e = std::clamp(toInt(x.ptr(in.args[0])[0]), 0, in.imm - 1);
     x.strRef(in.dst, e) = x.str(in.args[1]);
 }
 

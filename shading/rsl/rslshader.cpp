@@ -142,7 +142,7 @@ void fillStep(Exec &x, int reg, const ShadingBatch &b, bool alongU) {
     }
     const int row = b.gridNu + 1;
     for (int i = 0; i < x.n; ++i) {
-        int iu = i % row, iv = i / row;
+        int iu = i % row, iv = (i / row) % (b.gridNv + 1);  // within its grid
         float step;
         if (alongU)
             step = iu < b.gridNu ? p[i + 1] - p[i] : p[i] - p[i - 1];
@@ -369,6 +369,7 @@ class RslSurface : public SurfaceShader, RslShaderBase {
             }
     }
     bool readsTextures() const override { return program_->readsTextures; }
+    bool takesDerivatives() const override { return program_->usesDerivatives; }
 };
 
 class RslLight : public LightShader, RslShaderBase {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/cli/sanitizerhooks.h"
 #include "renderer/util/diagnostics.h"
 #include "shading/context.h"
 #include "shading/rsl/compiler.h"
@@ -56,10 +57,9 @@ struct Grid {
 
 // Where each input is written for the preprocessor, which reads files: one per process.
 std::string inputPath() {
-    static const std::string path =
-        (std::filesystem::temp_directory_path() / ("penumbra-shader-fuzz-" +
-                                                   std::to_string(getpid()) + ".sl"))
-            .string();
+    static const std::string path = (std::filesystem::temp_directory_path() /
+                                     ("penumbra-shader-fuzz-" + std::to_string(getpid()) + ".sl"))
+                                        .string();
     return path;
 }
 
