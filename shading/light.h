@@ -107,8 +107,9 @@ class LightShader {
                             Color *Cl) const = 0;
     virtual LightCounters counters() const { return {}; }
     // Its parameters' values over the n points of its last illuminate() on this thread (a
-    // shading-language light's; the built-ins send none).
-    virtual void messages(int /*n*/, std::vector<LightMessage> & /*out*/) const {}
+    // shading-language light's; the built-ins send none): all of them, or only the flags
+    // diffuse() and specular() read (__nondiffuse, __nonspecular).
+    virtual void messages(int /*n*/, bool /*all*/, std::vector<LightMessage> & /*out*/) const {}
     // See LightVisibility::loadMaps.
     virtual void loadMaps(const TextureService &) const {}
 };

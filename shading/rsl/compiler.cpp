@@ -989,6 +989,7 @@ class Compiler {
         if (b.flags & NeedsLights) prog_->usesLights = true;
         if (b.flags & ReadsTextures) prog_->readsTextures = true;
         if (b.flags & SpaceName) prog_->usesSpaces = true;
+        if (e.text == "lightsource") prog_->usesLightsource = true;
         int dst = -1;
         if (rt.base != Base::Void) dst = newReg(rt, varying && rt.base != Base::String);
         bool pure = (b.flags & Pure) != 0;

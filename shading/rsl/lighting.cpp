@@ -47,7 +47,8 @@ void ensureLights(Exec &x) {
             continue;
         }
         light->illuminate(b, *x.ctx, c.L.data() + at, c.Cl.data() + at);
-        light->messages(int(n), c.messages[l]);
+        // Every parameter only for a surface that asks for one (lightsource()).
+        light->messages(int(n), x.program->usesLightsource, c.messages[l]);
         flags(l, "__nondiffuse", c.nonDiffuse[l]);
         flags(l, "__nonspecular", c.nonSpecular[l]);
         for (int k = 0; k < samples; ++k) c.lightOf.push_back(int(l));

@@ -85,8 +85,9 @@ struct Program {
     bool usesLights = false;       // illuminance, ambient, diffuse, specular...
     bool hasIlluminate = false;    // light shaders: illuminate or solar (not an ambient light)
     bool readsTextures = false;
-    bool usesSpaces = false;  // named coordinate systems (casts, transform)
-    std::string category;     // light shaders: the __category parameter's default
+    bool usesSpaces = false;       // named coordinate systems (casts, transform)
+    bool usesLightsource = false;  // lightsource(): lights send all their parameters
+    std::string category;          // light shaders: the __category parameter's default
     int findGlobal(const std::string &n) const {
         for (const GlobalBinding &g : globals)
             if (g.name == n) return g.reg;

@@ -412,13 +412,15 @@ class RslLight : public LightShader, RslShaderBase {
         }
     }
 
-    // Every parameter but strings and arrays, as its last run on this thread left it.
-    void messages(int n, std::vector<LightMessage> &out) const override {
+    // Every parameter but strings and arrays (or only __nondiffuse and __nonspecular), as its
+    // last run on this thread left it.
+    void messages(int n, bool all, std::vector<LightMessage> &out) const override {
         Exec &x = scratch_.local().exec;
         out.clear();
         if (x.program != program_.get() || x.n != n) return;
         for (const Parameter &p : program_->params) {
             if (p.type.base == Base::String || p.type.isArray()) continue;
+            if (!all && p.name != "__nondiffuse" && p.name != "__nonspecular") continue;
             LightMessage m;
             m.name = p.name;
             m.components = p.type.slots();
