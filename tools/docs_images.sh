@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
-# tools/docs_images.sh [PENUMBRA]: re-renders the docs' plain pictures (docs/images/) from
-# their scenes and corpus files, in scratch copies, resized to the docs' sizes. The paper
+# tools/docs_images.sh [--all] [PENUMBRA]: re-renders the docs' plain pictures (docs/images/)
+# from their scenes and corpus files, in scratch copies, resized to the docs' sizes. The paper
 # figures and the comparison pictures come from tools/render_paper_scene.sh and penumbra compare.
+# --all then regenerates every other figure the docs hold, so none is left stale: the accuracy
+# plots (tools/accuracy_plots.sh), the approximation tables (tools/approximations.sh --docs) and
+# the benchmark tables from bench/history (tools/bench --docs-only; run tools/bench for new rows).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
+all=""
+if [ "${1:-}" = --all ]; then
+    all=1
+    shift
+fi
 pen="$(realpath "${1:-$here/build/penumbra}")"
 corpus="$here/../shared/rib-corpus/aqsis"
 out="$here/docs/images"
@@ -49,3 +57,10 @@ echo "docs/images/orbit_sheet.png"
     oiiotool --nosoftwareattrib fig4_count.exr --ch 0 --subc 16 --divc 240 --clamp:min=0:max=1 \
         --colormap magma --resize 320x240 -d uint8 -o "$out/fig4_samplecount.png")
 echo "docs/images/fig4_adaptive.png docs/images/fig4_samplecount.png"
+
+if [ -n "$all" ]; then
+    bash "$here/tools/accuracy_plots.sh" "$pen"
+    bash "$here/tools/approximations.sh" --docs "$pen" > /dev/null
+    echo "docs/raytrace.md approximation tables"
+    "$here/tools/bench" --docs-only
+fi
