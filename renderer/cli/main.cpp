@@ -1,5 +1,6 @@
 // penumbra [options] FILE.rib ... : renders every frame of the RIB input to its Displays.
 #include <malloc.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -336,7 +337,10 @@ int main(int argc, char **argv) {
     }
     bool tty = isatty(STDERR_FILENO);
     settings.progress = !quiet && tty;
-    settings.summary = !quiet && !tty;
+    // On a terminal too: the bar clears itself when the frame is done, and its summary stays.
+    settings.summary = !quiet;
+    if (winsize ws{}; tty && ioctl(STDERR_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0)
+        settings.columns = ws.ws_col;
 
     Diagnostics diagnostics(&std::cerr);
     diagnostics.setQuiet(quiet);

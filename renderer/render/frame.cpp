@@ -1,4 +1,5 @@
 #include "renderer/render/frame.h"
+#include "renderer/render/progress.h"
 
 #include <algorithm>
 #include <atomic>
@@ -191,6 +192,31 @@ FrameContext::FrameContext(const Scene &scene_, const FramePass &pass_, const Fr
         shading.shutterOpen = options.shutterOpen, shading.shutterClose = options.shutterClose;
 }
 
+namespace {
+
+// The progress bar after `done` of `total` buckets, redrawn in place within the terminal's
+// width; the last one clears it, for the frame's summary line.
+void showProgress(const RenderSettings &settings, Clock::time_point frameStart, int done,
+                  int total) {
+    ProgressState s;
+    const SequencePosition &seq = settings.sequence;
+    s.frame = seq.index, s.frames = seq.count;
+    s.done = done, s.total = total;
+    s.elapsed = seconds(frameStart, Clock::now());
+    s.left = done > 0 ? s.elapsed * (total - done) / done : 0;
+    if (seq.count > seq.index) {
+        // The frames after this one, at the pace so far (this frame's if it is the first).
+        double per = seq.secondsPerFrame > 0 ? seq.secondsPerFrame : s.elapsed + s.left;
+        s.sequenceLeft = s.left + per * double(seq.count - seq.index);
+    }
+    if (done == total)
+        std::fprintf(stderr, "\r\033[K");
+    else
+        std::fprintf(stderr, "\r%s\033[K", progressLine(s, settings.columns).c_str());
+}
+
+}  // namespace
+
 FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLights &lights,
                        const RayScene *rays, const RenderSettings &settings,
                        Diagnostics &diagnostics) {
@@ -253,6 +279,7 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
     int bucketCount = bx * by;
     errorSquares.assign(size_t(bucketCount), 0.0);
     std::mutex progressMutex;
+    int shownDone = 0;
 
     // The displays, opened before the buckets: a streamed file takes each row of buckets once
     // all of them are done, while the others render.
@@ -345,28 +372,9 @@ FrameResult renderView(const Scene &scene, const FramePass &pass, const FrameLig
                     int done = ++bucketsDone;
                     if (settings.progress && pass.summary) {
                         std::lock_guard lock(progressMutex);
-                        double el = seconds(frameStart, Clock::now());
-                        double eta = done > 0 ? el * (bucketCount - done) / done : 0;
-                        int width = 30, filled = width * done / std::max(1, bucketCount);
-                        const SequencePosition &seq = settings.sequence;
-                        char frameOf[48], left[64];
-                        int n = std::snprintf(frameOf, sizeof frameOf, "frame %d", seq.index);
-                        if (seq.count > 0)
-                            std::snprintf(frameOf + n, sizeof frameOf - size_t(n), "/%lld",
-                                          seq.count);
-                        n = std::snprintf(left, sizeof left, "%.1fs left", eta);
-                        if (seq.count > seq.index) {
-                            // The frames after this one, at the pace so far (this frame's if
-                            // first).
-                            double per = seq.secondsPerFrame > 0 ? seq.secondsPerFrame : el + eta;
-                            double rest = eta + per * double(seq.count - seq.index);
-                            std::snprintf(left + n, sizeof left - size_t(n),
-                                          ", sequence %.0fs left", rest);
-                        }
-                        std::fprintf(stderr, "\r%s [%-*s] %d/%d buckets  %.1fs elapsed  %s   ",
-                                     frameOf, width, std::string(size_t(filled), '#').c_str(), done,
-                                     bucketCount, el, left);
-                        if (done == bucketCount) std::fprintf(stderr, "\n");
+                        // Threads reach the lock out of order: the count shown never falls.
+                        done = shownDone = std::max(shownDone, done);
+                        showProgress(settings, frameStart, done, bucketCount);
                     }
                     if (--rowBucketsLeft[size_t(j)] == 0 && writer)
                         writer->rowsFinal(bucket.pixels.y0, bucket.pixels.y1);

@@ -27,6 +27,7 @@ struct RenderSettings {
     int threads = 0;  // 0: all cores
     uint64_t seed = 0;
     bool progress = false;  // a progress bar on stderr
+    int columns = 80;       // the terminal's width, which the bar's line fits in
     bool summary = true;    // one line per frame on stderr
     // -o: replaces the first display's name, its frame fields (# runs, %04d) by the frame number,
     // and its type by the format the name's extension names.
