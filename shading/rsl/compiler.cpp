@@ -57,6 +57,20 @@ struct GlobalInfo {
 
 // The globals shaders see (RI 3.2 chapter 12), all in the shading (world) space; Ps (the
 // surface point a light shines on) only in light shaders.
+// The batch's input a global is bound to (P and Ps are the point shaded; Oi starts as Os).
+GlobalInput globalInput(const std::string &n) {
+    using G = GlobalInput;
+    static const std::map<std::string, G> inputs = {
+        {"P", G::P},        {"Ps", G::P},      {"N", G::N},         {"Ng", G::Ng},
+        {"I", G::I},        {"dPdu", G::dPdu}, {"dPdv", G::dPdv},   {"Cs", G::Cs},
+        {"Os", G::Os},      {"Oi", G::Os},     {"u", G::u},         {"v", G::v},
+        {"s", G::s},        {"t", G::t},       {"du", G::du},       {"dv", G::dv},
+        {"E", G::E},        {"time", G::time}, {"dtime", G::dtime}, {"ncomps", G::ncomps},
+        {"alpha", G::alpha}};
+    auto it = inputs.find(n);
+    return it == inputs.end() ? G::None : it->second;
+}
+
 const GlobalInfo *findGlobalInfo(const std::string &name, ShaderKind k) {
     static const GlobalInfo table[] = {
         {"P", Base::Point, true},        {"N", Base::Normal, true},
@@ -320,7 +334,7 @@ class Compiler {
         const GlobalInfo *info = findGlobalInfo(name, shader_.kind);
         if (!info) return nullptr;
         int reg = newReg(Type{info->base}, info->varying, name);
-        prog_->globals.push_back({name, reg, false});
+        prog_->globals.push_back({name, reg, false, globalInput(name)});
         Symbol sym{reg, regType(reg), nullptr, false, true, name};
         return &(g.vars[name] = sym);
     }

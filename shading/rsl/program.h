@@ -58,10 +58,35 @@ struct Node {
 };
 
 // Globals a shader reads and writes, by name: bound to the batch before a run, read after.
+// What a global starts each run with, decided when it is compiled (not by name per batch).
+enum class GlobalInput : uint8_t {
+    None,
+    P,
+    N,
+    Ng,
+    I,
+    dPdu,
+    dPdv,
+    Cs,
+    Os,
+    u,
+    v,
+    s,
+    t,
+    du,
+    dv,
+    E,
+    time,
+    dtime,
+    ncomps,
+    alpha
+};
+
 struct GlobalBinding {
     std::string name;
     int reg = -1;
     bool written = false;
+    GlobalInput input = GlobalInput::None;
 };
 
 struct Parameter {

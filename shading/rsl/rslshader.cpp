@@ -155,56 +155,76 @@ void fillStep(Exec &x, int reg, const ShadingBatch &b, bool alongU) {
 // Binds the globals the program reads from the batch; Ci and Oi start black and Os.
 void bindGlobals(Exec &x, const Program &prog, const ShadingBatch &b, const ShadingContext &ctx) {
     for (const GlobalBinding &g : prog.globals) {
-        const std::string &n = g.name;
         int r = g.reg;
         auto vec = [&](const Vec3 *v) {
             if (v) fillVarying(x, r, &v->x, 3);
         };
-        if (n == "P" || n == "Ps")
-            vec(b.P);
-        else if (n == "N")
-            vec(b.N);
-        else if (n == "Ng")
-            vec(b.Ng);
-        else if (n == "I")
-            vec(b.I);
-        else if (n == "dPdu")
-            vec(b.dPdu);
-        else if (n == "dPdv")
-            vec(b.dPdv);
-        else if (n == "Cs")
-            vec(b.Cs);
-        else if (n == "Os" || n == "Oi")
-            vec(b.Os);
-        else if (n == "u")
-            fillScalar(x, r, b.u);
-        else if (n == "v")
-            fillScalar(x, r, b.v);
-        else if (n == "s")
-            fillScalar(x, r, b.s);
-        else if (n == "t")
-            fillScalar(x, r, b.t);
-        else if (n == "du")
-            fillStep(x, r, b, true);
-        else if (n == "dv")
-            fillStep(x, r, b, false);
-        else if (n == "E") {
-            Vec3 e = ctx.spaces ? ctx.spaces->eye : Vec3(0.0f);
-            fillUniform(x, r, &e.x, 3);
-        } else if (n == "time") {
-            if (b.time)
-                fillScalar(x, r, b.time);
-            else
-                fillUniform(x, r, &b.shadingTime, 1);
-        } else if (n == "dtime") {
-            float dt = ctx.shutterClose - ctx.shutterOpen;
-            fillUniform(x, r, &dt, 1);
-        } else if (n == "ncomps") {
-            float three = 3;
-            fillUniform(x, r, &three, 1);
-        } else if (n == "alpha") {
-            float one = 1;
-            fillUniform(x, r, &one, 1);
+        auto uniform = [&](float f) { fillUniform(x, r, &f, 1); };
+        switch (g.input) {
+            case GlobalInput::None:
+                break;
+            case GlobalInput::P:
+                vec(b.P);
+                break;
+            case GlobalInput::N:
+                vec(b.N);
+                break;
+            case GlobalInput::Ng:
+                vec(b.Ng);
+                break;
+            case GlobalInput::I:
+                vec(b.I);
+                break;
+            case GlobalInput::dPdu:
+                vec(b.dPdu);
+                break;
+            case GlobalInput::dPdv:
+                vec(b.dPdv);
+                break;
+            case GlobalInput::Cs:
+                vec(b.Cs);
+                break;
+            case GlobalInput::Os:
+                vec(b.Os);
+                break;
+            case GlobalInput::u:
+                fillScalar(x, r, b.u);
+                break;
+            case GlobalInput::v:
+                fillScalar(x, r, b.v);
+                break;
+            case GlobalInput::s:
+                fillScalar(x, r, b.s);
+                break;
+            case GlobalInput::t:
+                fillScalar(x, r, b.t);
+                break;
+            case GlobalInput::du:
+                fillStep(x, r, b, true);
+                break;
+            case GlobalInput::dv:
+                fillStep(x, r, b, false);
+                break;
+            case GlobalInput::E: {
+                Vec3 e = ctx.spaces ? ctx.spaces->eye : Vec3(0.0f);
+                fillUniform(x, r, &e.x, 3);
+                break;
+            }
+            case GlobalInput::time:
+                if (b.time)
+                    fillScalar(x, r, b.time);
+                else
+                    uniform(b.shadingTime);
+                break;
+            case GlobalInput::dtime:
+                uniform(ctx.shutterClose - ctx.shutterOpen);
+                break;
+            case GlobalInput::ncomps:
+                uniform(3);
+                break;
+            case GlobalInput::alpha:
+                uniform(1);
+                break;
         }
     }
 }
